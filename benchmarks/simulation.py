@@ -29,8 +29,8 @@ import numpy as np
 
 import robodyn
 from _common import robot_data
-from robodyn.simplify import simplified
-from robodyn.simulate import simulate
+from robodyn.simulation.integration import simulate
+from robodyn.simulation.simplification import simplified
 
 Q0 = np.array([0.3, -0.5, 0.2, -1.8, 0.1, 1.5, 0.4])
 

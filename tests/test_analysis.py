@@ -9,8 +9,8 @@ import pytest
 
 import robodyn
 from robodyn import trajectory as tj
-from robodyn.analysis import torque_report
 from robodyn.payload import Payload, with_payload
+from robodyn.report.torques import torque_report
 
 
 def test_one_dof_exercise_closed_form():

@@ -18,7 +18,9 @@ from scipy.optimize import brentq
 
 import robodyn
 from conftest import JIT_DISABLED
-from robodyn.control import (
+from robodyn.models import load
+from robodyn.motion.trajectory import minimum_jerk, polynomial
+from robodyn.simulation.control import (
     PD,
     PID,
     ComputedTorque,
@@ -29,12 +31,10 @@ from robodyn.control import (
     as_dynamics,
     coulomb_torque,
 )
-from robodyn.lookup import lookup_table
-from robodyn.models import load
-from robodyn.simplify import simplified, small_angle
-from robodyn.simulate import choose_v_eps, simulate
-from robodyn.tracking import compare_control
-from robodyn.trajectory import minimum_jerk, polynomial
+from robodyn.simulation.integration import choose_v_eps, simulate
+from robodyn.simulation.lookup import lookup_table
+from robodyn.simulation.simplification import simplified, small_angle
+from robodyn.simulation.tracking import compare_control
 
 K_GRAV = 3.75  # N m, lecture notes 001: (m l/2 + M l) g
 # PUMA 560 quintic, rest to rest (rad), shortened when the kernels run as Python.

@@ -18,10 +18,10 @@ from scipy.interpolate import RegularGridInterpolator
 
 import robodyn
 from conftest import JIT_DISABLED
-from robodyn.control import passive_torque
-from robodyn.lookup import lookup_table
 from robodyn.models import load
-from robodyn.simplify import dynamics_error, joint_ranges, simplified, small_angle
+from robodyn.simulation.control import passive_torque
+from robodyn.simulation.lookup import lookup_table
+from robodyn.simulation.simplification import dynamics_error, joint_ranges, simplified, small_angle
 
 COUNT = 50 if JIT_DISABLED else 1000  # random states of the error measurements
 

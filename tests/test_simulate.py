@@ -15,10 +15,10 @@ from scipy.integrate import solve_ivp
 
 import robodyn
 from conftest import JIT_DISABLED
-from robodyn.control import PD, PID
 from robodyn.models import load
-from robodyn.simplify import simplified, small_angle
-from robodyn.simulate import choose_v_eps, simulate
+from robodyn.simulation.control import PD, PID
+from robodyn.simulation.integration import choose_v_eps, simulate
+from robodyn.simulation.simplification import simplified, small_angle
 
 # Lecture notes 001, SetParams1Arm.m.
 IM, IARM, M_ARM, L, M_LOAD, G0 = 10e-4, 150e-4, 1.0, 0.25, 1.0, 10.0

@@ -4,19 +4,15 @@ Public names are re-exported here explicitly; conventions are in docs/convention
 """
 
 from . import (
-    analysis,
-    cartesian,
-    control,
     identification,
     inertia,
-    lookup,
     models,
+    motion,
     payload,
-    simplify,
+    report,
+    simulation,
     spatial,
-    trajectory,
 )
-from .analysis import TorqueReport, torque_report
 from .dynamics import (
     coriolis_matrix,
     forward_dynamics,
@@ -29,7 +25,7 @@ from .dynamics import (
     nonlinear_effects,
     potential_energy,
 )
-from .io.dh import DHLink, from_dh
+from .io.dh import DHLink, from_dh, load_dh
 from .io.urdf import load_urdf
 from .kinematics import (
     AnalyticIK,
@@ -50,13 +46,21 @@ from .kinematics import (
     mobility,
     singular_values,
 )
-from .lookup import LookupTable, lookup_table
 from .model import PRISMATIC, REVOLUTE, Actuator, Frame, Mimic, Model, ModelBuilder, ModelError
+from .motion import cartesian, trajectory
 from .payload import Payload, with_payload
-from .simplify import simplified, small_angle
-from .simulate import SimulationResult, simulate
+from .report import TorqueReport, torque_report
+from .simulation import (
+    LookupTable,
+    SimulationResult,
+    compare_control,
+    control,
+    lookup_table,
+    simplified,
+    simulate,
+    small_angle,
+)
 from .statics import static_torques
-from .tracking import compare_control
 
 __version__ = "0.1.0"
 
@@ -92,7 +96,6 @@ __all__ = [
     "SimulationResult",
     "TorqueReport",
     "__version__",
-    "analysis",
     "analytic_ik",
     "cartesian",
     "center_of_mass",
@@ -118,20 +121,22 @@ __all__ = [
     "joint_reactions",
     "joint_velocities",
     "kinetic_energy",
+    "load_dh",
     "load_urdf",
-    "lookup",
     "lookup_table",
     "manipulability",
     "mass_matrix",
     "mobility",
     "models",
+    "motion",
     "motor_torques",
     "nonlinear_effects",
     "payload",
     "potential_energy",
+    "report",
     "simplified",
-    "simplify",
     "simulate",
+    "simulation",
     "singular_values",
     "small_angle",
     "spatial",

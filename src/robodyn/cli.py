@@ -155,8 +155,8 @@ class _Progress:
 
 
 def _trajectory(model: Model, args):
-    from . import cartesian
-    from . import trajectory as tj
+    from .motion import cartesian
+    from .motion import trajectory as tj
 
     kind = args.trajectory
     if kind in ("ellipse", "circle"):
@@ -194,7 +194,7 @@ def _trajectory(model: Model, args):
 
 def _write_report(report, model, traj, out: pathlib.Path) -> list[str]:
     """Write every file into a fresh temporary folder, then move them into ``out``."""
-    from . import plot
+    from .report import plots as plot
 
     out.mkdir(parents=True, exist_ok=True)
     written = []
@@ -253,8 +253,8 @@ def _default_frame(model: Model) -> str:
 
 
 def _report(args) -> int:
-    from .analysis import torque_report
     from .payload import Payload
+    from .report import torque_report
 
     model = _load(args.robot)
     if args.frame is None:

@@ -12,7 +12,7 @@ import numpy as np
 
 from . import _validate
 from .dynamics.rnea import gravity_torque
-from .kinematics.jacobian import jacobian
+from .kinematics.jacobians import jacobian
 
 __all__ = ["static_torques"]
 

@@ -30,7 +30,7 @@ import numpy as np
 import scipy.optimize
 
 from ..model import Model
-from ..trajectory import Trajectory
+from ..motion.trajectory import Trajectory
 from .base import BaseParameters, base_parameters
 from .linear_model import parameter_count, regressor
 

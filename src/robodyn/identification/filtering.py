@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.signal
 
-from ..trajectory import Trajectory
+from ..motion.trajectory import Trajectory
 
 __all__ = ["Measurements", "filter_measurements"]
 

@@ -5,7 +5,7 @@ from .analytic import AnalyticIK, analytic_ik
 from .differential import frame_acceleration_bias, jacobian_derivative, joint_velocities
 from .forward import center_of_mass, forward_kinematics, frame_pose
 from .inverse import IKResult, inverse_kinematics
-from .jacobian import com_jacobians, jacobian
+from .jacobians import com_jacobians, jacobian
 
 __all__ = [
     "AnalyticIK",

@@ -17,7 +17,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from .jacobian import jacobian
+from .jacobians import jacobian
 
 __all__ = ["condition_number", "is_singular", "manipulability", "mobility", "singular_values"]
 

@@ -18,7 +18,7 @@ from .. import _validate
 from ..model import REVOLUTE
 from .analysis import select_rows
 from .forward import forward_kinematics
-from .jacobian import _REFERENCES, jacobian
+from .jacobians import _REFERENCES, jacobian
 
 __all__ = ["frame_acceleration_bias", "jacobian_derivative", "joint_velocities"]
 

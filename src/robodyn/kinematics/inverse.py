@@ -80,7 +80,7 @@ from .. import _validate
 from .._batch import batch_kernel
 from ..model import REVOLUTE
 from ._kernels import body_poses
-from .jacobian import _columns
+from .jacobians import _columns
 
 __all__ = ["REASONS", "IKResult", "inverse_kinematics"]
 

@@ -24,10 +24,10 @@ Conventions: docs/conventions.md; the symbolic page: docs/symbolic.md.
 from .codegen import TARGETS, CompiledFunction, GeneratedCode, find_c_compiler, generate
 from .compiled import CompiledDynamics, compile
 from .equivalence import Equivalence, equivalent
-from .lagrange import LagrangeResult, lagrange
+from .lagrange_method import LagrangeResult, lagrange
 from .latex import compact, report, tau_terms, to_latex
-from .newton_euler import NewtonEulerResult, newton_euler
-from .simplify import TorqueError, compare, simplify
+from .newton_euler_method import NewtonEulerResult, newton_euler
+from .simplification import TorqueError, compare, simplify
 from .view import CATEGORIES, SymbolicModel, symbolic_model
 
 __all__ = [

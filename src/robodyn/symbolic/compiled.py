@@ -21,7 +21,7 @@ from .. import _validate
 from .._fastpath import JIT_DISABLED
 from ..model import Model
 from .codegen import GeneratedCode, generate, load_module
-from .newton_euler import newton_euler
+from .newton_euler_method import newton_euler
 
 __all__ = ["CompiledDynamics", "compile"]
 

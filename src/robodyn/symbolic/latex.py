@@ -232,8 +232,8 @@ def report(
     closed form for a Lagrange result).
     """
     from .codegen import generate
-    from .lagrange import lagrange
-    from .newton_euler import newton_euler
+    from .lagrange_method import lagrange
+    from .newton_euler_method import newton_euler
 
     if format not in ("markdown", "latex"):
         raise ValueError(f"format must be 'markdown' or 'latex', got {format!r}")

@@ -21,10 +21,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .kinematics.forward import frame_pose
-from .kinematics.inverse import inverse_kinematics
-from .kinematics.jacobian import jacobian
-from .model import ModelError
+from ..kinematics.forward import frame_pose
+from ..kinematics.inverse import inverse_kinematics
+from ..kinematics.jacobians import jacobian
+from ..model import ModelError
 from .trajectory import Trajectory, _times, _vector
 
 __all__ = ["PLANES", "circle", "default_start", "ellipse", "line"]
@@ -256,6 +256,6 @@ def _first_joint_origin(model, q):
     """Position (3,) of the first joint's frame (the robot's shoulder) at q."""
     if model.n == 0:
         raise ModelError(f"model {model.name!r} has no joints to move along a path")
-    from .kinematics.forward import forward_kinematics
+    from ..kinematics.forward import forward_kinematics
 
     return forward_kinematics(model, q)[0, :3, 3]

@@ -13,11 +13,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .dynamics.friction import coulomb_torque
-from .dynamics.rnea import inverse_dynamics
-from .model import Model
-from .payload import Payload
-from .trajectory import Trajectory, check_limits
+from ..dynamics.friction import coulomb_torque
+from ..dynamics.rnea import inverse_dynamics
+from ..model import Model
+from ..motion.trajectory import Trajectory, check_limits
+from ..payload import Payload
 
 __all__ = ["TorqueReport", "torque_report"]
 

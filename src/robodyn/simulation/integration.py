@@ -19,9 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ..dynamics import forward_dynamics, kinetic_energy, mass_matrix, potential_energy
+from ..model import Model
 from .control import _without_coulomb, as_dynamics
-from .dynamics import forward_dynamics, kinetic_energy, mass_matrix, potential_energy
-from .model import Model
 
 __all__ = [
     "LimitViolation",

@@ -24,10 +24,10 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .dynamics import gravity_torque, mass_matrix
-from .dynamics.friction import passive_torque
-from .model import Model
-from .simplify import DynamicsError, dynamics_error, joint_ranges
+from ..dynamics import gravity_torque, mass_matrix
+from ..dynamics.friction import passive_torque
+from ..model import Model
+from .simplification import DynamicsError, dynamics_error, joint_ranges
 
 __all__ = ["LookupTable", "TableGroup", "lookup_table"]
 

@@ -36,10 +36,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .dynamics import inverse_dynamics, mass_matrix
-from .dynamics.friction import coulomb_torque, passive_torque
-from .model import Actuator, Model
-from .trajectory import Trajectory
+from ..dynamics import inverse_dynamics, mass_matrix
+from ..dynamics.friction import coulomb_torque, passive_torque
+from ..model import Actuator, Model
+from ..motion.trajectory import Trajectory
 
 __all__ = [
     "PD",

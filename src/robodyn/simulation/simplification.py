@@ -22,10 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..dynamics import gravity_torque, inverse_dynamics, mass_matrix, potential_energy
+from ..dynamics.friction import passive_torque
+from ..model import PRISMATIC, REVOLUTE, Actuator, Model
 from .control import as_dynamics
-from .dynamics import gravity_torque, inverse_dynamics, mass_matrix, potential_energy
-from .dynamics.friction import passive_torque
-from .model import PRISMATIC, REVOLUTE, Actuator, Model
 
 __all__ = [
     "DynamicsError",

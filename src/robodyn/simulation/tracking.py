@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..model import Model
+from ..motion.trajectory import Trajectory
 from .control import ComputedTorque, ModelDynamics, Reference, as_dynamics
-from .model import Model
-from .simulate import SimulationResult, _positive, choose_v_eps, simulate
-from .trajectory import Trajectory
+from .integration import SimulationResult, _positive, choose_v_eps, simulate
 
 __all__ = ["ControlComparison", "ControlRow", "compare_control"]
 

@@ -67,8 +67,8 @@ def simplify(
     Returns:
         A result of the same kind; ``options["simplified"]`` lists what was applied.
     """
-    from .lagrange import lagrange
-    from .newton_euler import newton_euler
+    from .lagrange_method import lagrange
+    from .newton_euler_method import newton_euler
 
     view, model = result.view, result.model
     notes = []
