@@ -26,6 +26,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 
 from . import _layout as L
+from .errors import ModelError
 from .inertia import check_inertia
 
 __all__ = [
@@ -42,10 +43,6 @@ __all__ = [
 REVOLUTE = 0
 PRISMATIC = 1
 _KINDS = {"revolute": REVOLUTE, "prismatic": PRISMATIC}
-
-
-class ModelError(ValueError):
-    """A robot description is invalid; the message names the element at fault."""
 
 
 @dataclass(frozen=True)
