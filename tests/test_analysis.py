@@ -23,7 +23,7 @@ def test_one_dof_exercise_closed_form():
     r = torque_report(model, traj)
     th, w, acc = traj.q[:, 0], traj.qd[:, 0], traj.qdd[:, 0]
     closed = 0.0785 * acc + 3.75 * np.sin(th) + 0.01 * w
-    np.testing.assert_allclose(r.torque[:, 0], closed, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(r.tau[:, 0], closed, rtol=0, atol=1e-10)
     assert r.peak_torque[0] == pytest.approx(np.max(np.abs(closed)), rel=1e-12)
     assert r.rms_torque[0] == pytest.approx(np.sqrt(np.mean(closed**2)), rel=1e-10)
     np.testing.assert_allclose(r.terms["gravity"][:, 0], 3.75 * np.sin(th), atol=1e-12)
@@ -39,14 +39,29 @@ def test_terms_sum_to_the_torque_and_motor_side():
     )
     r = torque_report(model, traj, payload=1.0)
     total = sum(r.terms.values())
-    np.testing.assert_allclose(total, r.torque, rtol=0, atol=1e-10)
-    np.testing.assert_allclose(r.motor_torque, r.torque / model.gear_ratio, rtol=1e-15)
+    np.testing.assert_allclose(total, r.tau, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(r.motor_tau, r.tau / model.gear_ratio, rtol=1e-15)
     np.testing.assert_allclose(r.peak_motor_speed, np.abs(traj.qd * model.gear_ratio).max(0))
     assert np.all(np.isnan(r.torque_utilisation))  # the PUMA model states no effort limits
     d = r.to_dict()
     json.dumps(d)
     assert d["joints"] == list(model.joint_names) and len(d["peak_torque"]) == 6
     assert "joint6" in r.table()
+
+
+def test_report_speaks_the_trajectory_vocabulary():
+    """The report's time series carry the names of Trajectory / SimulationResult /
+    Measurements (docs/conventions.md, "Results"), and ``to_dict(series=True)`` too."""
+    model = robodyn.models.load("planar_2r")
+    traj = tj.sinusoid(np.array([0.3, 0.2]), 1.0, 0.5, 100)
+    r = torque_report(model, traj)
+    for name in ("t", "q", "qd", "qdd"):
+        np.testing.assert_array_equal(getattr(r, name), getattr(traj, name))
+    np.testing.assert_array_equal(r.motor_tau, robodyn.motor_torques(model, r.tau))
+    d = r.to_dict(series=True)
+    assert {"t", "tau", "motor_tau", "terms"} <= d.keys()
+    np.testing.assert_array_equal(d["tau"], r.tau)
+    assert not hasattr(r, "time") and not hasattr(r, "torque")
 
 
 def test_payload_adds_its_weight_and_inertia():

@@ -212,13 +212,13 @@ def _write_report(report, model, traj, out: pathlib.Path) -> list[str]:
                 *[f"motor_tau_{n}" for n in names],
             ]
         )
-        for k in range(report.time.shape[0]):
+        for k in range(report.t.shape[0]):
             w.writerow(
                 [
-                    f"{report.time[k]:.6g}",
+                    f"{report.t[k]:.6g}",
                     *(f"{x:.9g}" for x in report.q[k]),
-                    *(f"{x:.9g}" for x in report.torque[k]),
-                    *(f"{x:.9g}" for x in report.motor_torque[k]),
+                    *(f"{x:.9g}" for x in report.tau[k]),
+                    *(f"{x:.9g}" for x in report.motor_tau[k]),
                 ]
             )
         (tmpdir / "report.csv").write_text(buf.getvalue())
@@ -264,7 +264,7 @@ def _report(args) -> int:
     if args.payload is not None:
         mass = parse_quantity(args.payload, MASS_UNITS, "--payload")
         payload = Payload(mass, frame=args.frame)
-    report = torque_report(model, traj, payload)
+    report = torque_report(model, traj, payload=payload)
     print(
         f"{report.model_name}: {report.description}; {traj.t.shape[0]} samples over "
         f"{traj.duration:.3g} s"

@@ -65,7 +65,7 @@ def plot_motor_torques(report, path) -> pathlib.Path:
     """Motor torque Γ_m(t) of every joint with its ±Γrms lines and peak."""
 
     def draw(ax, j):
-        ax.plot(report.time, report.motor_torque[:, j], color="C0", lw=1.2, label="Γm")
+        ax.plot(report.t, report.motor_tau[:, j], color="C0", lw=1.2, label="Γm")
         rms = report.rms_motor_torque[j]
         ax.axhline(rms, color="C3", ls="--", lw=0.9, label=f"±Γrms = {rms:.3g}")
         ax.axhline(-rms, color="C3", ls="--", lw=0.9)
@@ -82,8 +82,8 @@ def plot_terms(report, path) -> pathlib.Path:
     def draw(ax, j):
         for k, (name, values) in enumerate(report.terms.items()):
             if np.any(values[:, j] != 0):
-                ax.plot(report.time, values[:, j], lw=1.0, color=f"C{k + 1}", label=name)
-        ax.plot(report.time, report.torque[:, j], color="k", lw=1.4, label="total")
+                ax.plot(report.t, values[:, j], lw=1.0, color=f"C{k + 1}", label=name)
+        ax.plot(report.t, report.tau[:, j], color="k", lw=1.4, label="total")
         ax.set_title(report.joint_names[j])
         ax.legend(loc="upper right", fontsize=7, frameon=False, ncol=2)
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..dynamics.friction import coulomb_torque
-from ..dynamics.rnea import inverse_dynamics
+from ..dynamics.rnea import inverse_dynamics, motor_torques
 from ..model import Model
 from ..motion.trajectory import Trajectory, check_limits
 from ..payload import Payload
@@ -28,11 +28,12 @@ TERMS = ("inertial", "coriolis", "gravity", "friction", "spring")
 class TorqueReport:
     """Torques of a trajectory, per joint (index ``j`` in q order).
 
-    Time series: ``time`` (N,) s; ``torque`` (N, n) joint-side Γ (N·m or N);
-    ``motor_torque`` (N, n) Γ / N; ``terms``: the split of ``torque`` into the lectures'
-    ``"inertial"`` B(q) q̈ (rotor inertia included), ``"coriolis"`` C(q, q̇) q̇,
-    ``"gravity"`` G(q), ``"friction"`` (viscous and Coulomb) and ``"spring"``
-    K (q − q_rest), which add up to ``torque``.
+    Time series, named as in :class:`~robodyn.motion.trajectory.Trajectory`: ``t`` (N,)
+    s; ``q``, ``qd``, ``qdd`` (N, n); ``tau`` (N, n) joint-side Γ (N·m or N);
+    ``motor_tau`` (N, n) motor-side Γ / N (:func:`robodyn.motor_torques`); ``terms``:
+    the split of ``tau`` into the lectures' ``"inertial"`` B(q) q̈ (rotor inertia
+    included), ``"coriolis"`` C(q, q̇) q̇, ``"gravity"`` G(q), ``"friction"`` (viscous
+    and Coulomb) and ``"spring"`` K (q − q_rest), which add up to ``tau``.
 
     Per joint (n,): ``peak_torque`` max |Γ|, ``rms_torque`` sqrt(mean Γ²),
     ``peak_motor_torque``, ``rms_motor_torque``, ``peak_speed`` max |q̇| (rad/s or m/s),
@@ -43,12 +44,12 @@ class TorqueReport:
 
     model_name: str
     joint_names: tuple
-    time: np.ndarray
+    t: np.ndarray
     q: np.ndarray
     qd: np.ndarray
     qdd: np.ndarray
-    torque: np.ndarray
-    motor_torque: np.ndarray
+    tau: np.ndarray
+    motor_tau: np.ndarray
     terms: dict
     peak_torque: np.ndarray
     rms_torque: np.ndarray
@@ -87,15 +88,15 @@ class TorqueReport:
             "model": self.model_name,
             "trajectory": self.description,
             "joints": list(self.joint_names),
-            "samples": int(self.time.shape[0]),
-            "duration_s": float(self.time[-1]),
+            "samples": int(self.t.shape[0]),
+            "duration_s": float(self.t[-1]),
         }
         for key in self.SUMMARY:
             out[key] = plain(getattr(self, key))
         if series:
-            out["time"] = plain(self.time)
-            out["torque"] = self.torque.tolist()
-            out["motor_torque"] = self.motor_torque.tolist()
+            out["t"] = plain(self.t)
+            out["tau"] = self.tau.tolist()
+            out["motor_tau"] = self.motor_tau.tolist()
             out["terms"] = {k: v.tolist() for k, v in self.terms.items()}
         return out
 
@@ -125,7 +126,7 @@ class TorqueReport:
         return "\n".join(lines)
 
 
-def torque_report(model: Model, trajectory: Trajectory, payload=None) -> TorqueReport:
+def torque_report(model: Model, trajectory: Trajectory, *, payload=None) -> TorqueReport:
     """The a-priori torques of ``trajectory`` on ``model`` (see :class:`TorqueReport`).
 
     Args:
@@ -153,9 +154,9 @@ def torque_report(model: Model, trajectory: Trajectory, payload=None) -> TorqueR
         "friction": model.viscous * qd + coulomb_torque(model, qd),
         "spring": model.stiffness * (q - model.rest),
     }
-    torque = inverse_dynamics(model, q, qd, qdd)
-    motor = torque / model.gear_ratio
-    power = np.abs(torque * qd)
+    tau = inverse_dynamics(model, q, qd, qdd)
+    motor = motor_torques(model, tau)
+    power = np.abs(tau * qd)
     t = trajectory.t
     energy = np.trapezoid(power, t, axis=0) if t.shape[0] > 1 else np.zeros(model.n)
 
@@ -166,24 +167,22 @@ def torque_report(model: Model, trajectory: Trajectory, payload=None) -> TorqueR
         return np.sqrt(np.mean(a * a, axis=0))
 
     with np.errstate(divide="ignore", invalid="ignore"):
-        t_util = np.where(
-            np.isfinite(model.effort_limit), peak(torque) / model.effort_limit, np.nan
-        )
+        t_util = np.where(np.isfinite(model.effort_limit), peak(tau) / model.effort_limit, np.nan)
         v_util = np.where(
             np.isfinite(model.velocity_limit), peak(qd) / model.velocity_limit, np.nan
         )
     return TorqueReport(
         model_name=model.name,
         joint_names=model.joint_names,
-        time=t,
+        t=t,
         q=q,
         qd=qd,
         qdd=qdd,
-        torque=torque,
-        motor_torque=motor,
+        tau=tau,
+        motor_tau=motor,
         terms=terms,
-        peak_torque=peak(torque),
-        rms_torque=rms(torque),
+        peak_torque=peak(tau),
+        rms_torque=rms(tau),
         peak_motor_torque=peak(motor),
         rms_motor_torque=rms(motor),
         peak_speed=peak(qd),
