@@ -243,6 +243,9 @@ def _nearest_valid(eig):
     return out
 
 
+_CHECK_LIMIT = 1e100  # kg and kg·m²: a sanity bound of check_inertia, not a model bound
+
+
 def check_inertia(mass, inertia, where: str, rtol: float = 1e-6, atol: float = 1e-6):
     """Validate a body's mass and inertia about its CoM; repair round-off violations.
 
@@ -276,6 +279,13 @@ def check_inertia(mass, inertia, where: str, rtol: float = 1e-6, atol: float = 1
         raise ModelError(f"{where}: mass and inertia must be finite numbers, got m={m}")
     if m < 0:
         raise ModelError(f"{where}: mass must be >= 0, got {m}")
+    # Far beyond any body (the Earth: 6e24 kg, 8e37 kg·m²) and small enough that the
+    # sums and the eigen-decomposition below cannot overflow (else inf or LinAlgError).
+    if m > _CHECK_LIMIT or np.abs(i).max() > _CHECK_LIMIT:
+        raise ModelError(
+            f"{where}: mass and inertia entries must be at most {_CHECK_LIMIT:.0e} "
+            f"(kg, kg·m²), got m={m:.3g}, largest inertia entry {np.abs(i).max():.3g}"
+        )
     sym = 0.5 * (i + i.T)
     lam, vec = np.linalg.eigh(sym)
     tol = max(rtol * max(abs(lam).max(), 0.0), atol)
