@@ -91,3 +91,63 @@ def chunks(count: int, parallel: bool) -> int:
     import numba
 
     return max(1, min(numba.get_num_threads(), count // 64))
+
+
+# --------------------------------------------------------------------------- scalars
+
+
+def _real(value, name: str, what: str) -> float:
+    """``value`` as a finite Python float, refusing bools, strings and non-numbers."""
+    if isinstance(value, (bool, np.bool_, str, bytes)):
+        raise ValueError(f"{name} must be {what}, got {value!r}")
+    try:
+        x = float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"{name} must be {what}, got {value!r}") from None
+    if not math.isfinite(x):
+        raise ValueError(f"{name} must be {what}, got {value!r}")
+    return x
+
+
+def finite_float(value, name: str) -> float:
+    """A finite real number as a float; ``ValueError`` naming ``name`` otherwise.
+
+    Bools, strings, NaN, ±inf and objects without ``__float__`` are refused.
+    """
+    return _real(value, name, "a finite number")
+
+
+def positive_float(value, name: str, *, allow_zero: bool = False, maximum=None) -> float:
+    """A finite number ``> 0`` (``>= 0`` with ``allow_zero``), at most ``maximum`` if given.
+
+    Returns it as a float; ``ValueError`` naming ``name`` and what it got otherwise
+    (bools, strings, NaN and ±inf are refused).
+    """
+    what = "a finite number >= 0" if allow_zero else "a positive finite number"
+    if maximum is not None:
+        what += f" <= {maximum:g}"
+    x = _real(value, name, what)
+    if x < 0 or (x == 0 and not allow_zero) or (maximum is not None and x > maximum):
+        raise ValueError(f"{name} must be {what}, got {value!r}")
+    return x
+
+
+def positive_int(value, name: str, *, minimum: int = 1, maximum=None) -> int:
+    """An integer ``>= minimum`` (and ``<= maximum`` if given) as an int.
+
+    Accepts Python and NumPy integers and integral floats (``3.0``); refuses bools,
+    strings, fractions, NaN and ±inf with a ``ValueError`` naming ``name``.
+    """
+    what = f"an integer >= {minimum}" + ("" if maximum is None else f" and <= {maximum}")
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be {what}, got {value!r}")
+    if isinstance(value, (int, np.integer)):
+        k = int(value)
+    else:
+        x = _real(value, name, what)
+        if not x.is_integer():
+            raise ValueError(f"{name} must be {what}, got {value!r}")
+        k = int(x)
+    if k < minimum or (maximum is not None and k > maximum):
+        raise ValueError(f"{name} must be {what}, got {value!r}")
+    return k
