@@ -86,7 +86,9 @@ class SimulationResult:
             ``controller.torque``.
         limit_violations: :class:`LimitViolation` records, one per joint and limit
             crossed (empty: the motion stayed within the limits).
-        success, message: the integrator's verdict.
+        success, reason: the integrator's verdict (docs/conventions.md, "Results"):
+            ``success`` True and ``reason`` ``"completed"`` when the motion reached
+            ``t_final`` (a failed integration raises instead).
     """
 
     t: np.ndarray
@@ -105,7 +107,7 @@ class SimulationResult:
     controller_calls: int
     limit_violations: tuple
     success: bool
-    message: str
+    reason: str
 
     @property
     def energy_drift(self) -> float:
@@ -623,5 +625,5 @@ def simulate(
         controller_calls=calls[0],
         limit_violations=_limit_report(limits_model, times, Q, V),
         success=success,
-        message=message,
+        reason="completed" if success else message,
     )
