@@ -51,8 +51,8 @@ def random_pose(rng, spread=1.0):
 def check_solutions(model, res, target, frame="tool", full_pose=True, atol=1e-12):
     """Every solution reproduces the target through frame_pose (pose or position)."""
     assert isinstance(res, AnalyticIK)
-    assert res.solutions.shape[1] == model.n
-    for sol in res.solutions:
+    assert res.q.shape[1] == model.n
+    for sol in res.q:
         t = robodyn.frame_pose(model, sol, frame)
         if full_pose:
             np.testing.assert_allclose(t, target, rtol=0, atol=atol)
@@ -80,11 +80,11 @@ def test_planar_2r_both_branches_reproduce_the_target(rng):
         target = robodyn.frame_pose(model, qi, "tool")
         for given in (target, target[:3, 3], target[:2, 3]):  # pose, position, planar
             res = analytic_ik(model, given)
-            assert res.reason == ""
-            assert res.solutions.shape == (2, 2)
+            assert res.success and res.reason == "solved"
+            assert res.q.shape == (2, 2)
             check_solutions(model, res, target, full_pose=False)
             # The configuration the target came from is one of the two.
-            err = np.abs(wrapped(res.solutions - qi)).max(axis=1)
+            err = np.abs(wrapped(res.q - qi)).max(axis=1)
             assert err.min() < 1e-12
         np.testing.assert_array_equal(res.plane, np.eye(4))  # planar_2r: P is the base
         assert res.lengths == (0.5, 0.4)
@@ -99,10 +99,10 @@ def test_planar_3r_both_branches_reproduce_the_pose(rng):
         planar = (target[0, 3], target[1, 3], qi.sum())  # (x_e, y_e, φ_e), lecture notes 003
         for given in (target, planar):
             res = analytic_ik(model, given)
-            assert res.reason == ""
-            assert res.solutions.shape == (2, 3)
+            assert res.success and res.reason == "solved"
+            assert res.q.shape == (2, 3)
             check_solutions(model, res, target)
-            assert np.abs(wrapped(res.solutions - qi)).max(axis=1).min() < 1e-12
+            assert np.abs(wrapped(res.q - qi)).max(axis=1).min() < 1e-12
 
 
 @pytest.mark.parametrize("name", ["planar_2r", "planar_3r"])
@@ -120,7 +120,7 @@ def test_lecture_closed_form_and_the_relation_between_the_two_solutions(name, rn
         if model.n == 3:  # x_w = x_e − l3 cos φ_e, y_w = y_e − l3 sin φ_e
             xw, yw = xw - res.lengths[2] * np.cos(phi), yw - res.lengths[2] * np.sin(phi)
         t1, t2, gamma = lecture_angles(l1, l2, xw, yw)
-        (a, b) = res.solutions
+        (a, b) = res.q
         same_angles(a[:2], [t1, t2], atol=1e-9)  # the acos form loses digits near ±1
         same_angles(b[:2], [a[0] + 2 * gamma, -a[1]], atol=1e-9)
         if model.n == 3:
@@ -139,37 +139,37 @@ def test_workspace_boundary_gives_one_solution(name, elbow, rng):
         qi[1] = elbow
         target = robodyn.frame_pose(model, qi, "tool")
         res = analytic_ik(model, target)
-        assert res.solutions.shape == (1, model.n)
-        assert res.reason == ""
+        assert res.q.shape == (1, model.n)
+        assert res.success and res.reason == "solved"
         check_solutions(model, res, target, full_pose=model.n == 3)
-        same_angles(res.solutions[0], qi, atol=1e-12)
+        same_angles(res.q[0], qi, atol=1e-12)
 
 
 def test_equal_links_folded_onto_the_first_axis():
     """l1 = l2 and the wrist on axis 1: every θ1 works; the one with q1 = 0 is returned."""
     model = robodyn.models.load("planar_2r", l1=0.4, l2=0.4)
     res = analytic_ik(model, [0.0, 0.0, 0.0])
-    assert res.solutions.shape == (1, 2)
-    np.testing.assert_allclose(res.solutions[0], [0.0, -np.pi], rtol=0, atol=0)
+    assert res.q.shape == (1, 2)
+    np.testing.assert_allclose(res.q[0], [0.0, -np.pi], rtol=0, atol=0)
     np.testing.assert_allclose(
-        robodyn.frame_pose(model, res.solutions[0], "tool")[:3, 3], 0.0, rtol=0, atol=1e-16
+        robodyn.frame_pose(model, res.q[0], "tool")[:3, 3], 0.0, rtol=0, atol=1e-16
     )
 
 
 def test_out_of_reach_gives_no_solution_and_a_reason():
     model = robodyn.models.load("planar_2r")  # l1 = 0.5, l2 = 0.4
     res = analytic_ik(model, [0.6, 0.7, 0.0])
-    assert res.solutions.shape == (0, 2)
+    assert res.q.shape == (0, 2) and not res.success
     assert "out of reach" in res.reason and "> l1 + l2 = 0.9 m" in res.reason
     res = analytic_ik(model, [0.05, 0.0, 0.0])  # inside the hole |l1 − l2| = 0.1 m
-    assert res.solutions.shape == (0, 2)
+    assert res.q.shape == (0, 2) and not res.success
     assert "< |l1 - l2| = 0.1 m" in res.reason
     res = analytic_ik(robodyn.models.load("planar_3r"), [1.0, 0.5, 0.3])
-    assert res.solutions.shape == (0, 3)
+    assert res.q.shape == (0, 3) and not res.success
     assert "wrist |p_w|" in res.reason
     # Just beyond the stretched arm (a relative 1e-12): out of reach.
     res = analytic_ik(model, [0.9 * (1 + 1e-12), 0.0, 0.0])
-    assert res.solutions.shape == (0, 2)
+    assert res.q.shape == (0, 2) and not res.success
 
 
 # --- analytic IK: geometry, not names ---------------------------------------------------
@@ -198,9 +198,9 @@ def test_arm_with_moved_base_and_dh_offsets(n, rng):
         for qi in rng.uniform(-np.pi, np.pi, size=(10, n)):
             target = robodyn.frame_pose(model, qi, "tool")
             res = analytic_ik(model, target)
-            assert res.solutions.shape[0] == 2
+            assert res.q.shape[0] == 2
             check_solutions(model, res, target, full_pose=n == 3)
-            assert np.abs(wrapped(res.solutions - qi)).max(axis=1).min() < 1e-10
+            assert np.abs(wrapped(res.q - qi)).max(axis=1).min() < 1e-10
             if n == 2:  # a base-frame position works too
                 check_solutions(model, analytic_ik(model, target[:3, 3]), target, full_pose=False)
             else:  # the planar pose in the returned plane frame
@@ -236,9 +236,9 @@ def test_urdf_style_arm_with_reversed_axis(n, rng):
         for qi in rng.uniform(-np.pi, np.pi, size=(10, n)):
             target = robodyn.frame_pose(model, qi, "tcp")
             res = analytic_ik(model, target, frame="tcp")
-            assert res.solutions.shape[0] == 2
+            assert res.q.shape[0] == 2
             check_solutions(model, res, target, frame="tcp", full_pose=n == 3)
-            assert np.abs(wrapped(res.solutions - qi)).max(axis=1).min() < 1e-10
+            assert np.abs(wrapped(res.q - qi)).max(axis=1).min() < 1e-10
 
 
 def test_3r_with_the_tool_on_the_third_axis(rng):
@@ -248,7 +248,7 @@ def test_3r_with_the_tool_on_the_third_axis(rng):
     for qi in rng.uniform(-np.pi, np.pi, size=(10, 3)):
         target = robodyn.frame_pose(model, qi, "tool")
         res = analytic_ik(model, target)
-        assert res.solutions.shape == (2, 3)
+        assert res.q.shape == (2, 3)
         assert res.lengths[2] == 0.0
         check_solutions(model, res, target)
 
@@ -258,17 +258,17 @@ def test_off_plane_or_tilted_targets_have_no_solution(rng):
     t = robodyn.frame_pose(model2, [0.3, 0.8], "tool")
     normal = analytic_ik(model2, t).plane[:3, 2]
     res = analytic_ik(model2, t[:3, 3] + 1e-4 * normal)
-    assert res.solutions.shape == (0, 2)
+    assert res.q.shape == (0, 2) and not res.success
     assert "out of the arm's plane" in res.reason
     model3 = offset_dh_arm(rng, 3)
     t = robodyn.frame_pose(model3, [0.3, 0.8, -0.4], "tool")
     tilted = t.copy()
     tilted[:3, :3] = tilted[:3, :3] @ rot_x(1e-6)
     res = analytic_ik(model3, tilted)
-    assert res.solutions.shape == (0, 3)
+    assert res.q.shape == (0, 3) and not res.success
     assert "tilts the plane normal" in res.reason
     # Within tol (1e-9 by default) it is accepted.
-    assert analytic_ik(model3, tilted, tol=1e-5).solutions.shape == (2, 3)
+    assert analytic_ik(model3, tilted, tol=1e-5).q.shape == (2, 3)
 
 
 def test_joint_limits_select_branches_and_whole_turns():
@@ -279,11 +279,11 @@ def test_joint_limits_select_branches_and_whole_turns():
     model = robodyn.from_dh(rows, name="limited")
     target = robodyn.frame_pose(model, [5.0, 1.0], "tool")
     res = analytic_ik(model, target)
-    assert res.solutions.shape == (1, 2)  # the θ2 < 0 branch is outside [0, π]
-    np.testing.assert_allclose(res.solutions[0], [5.0, 1.0], rtol=0, atol=1e-12)
+    assert res.q.shape == (1, 2)  # the θ2 < 0 branch is outside [0, π]
+    np.testing.assert_allclose(res.q[0], [5.0, 1.0], rtol=0, atol=1e-12)
     rows[1] = robodyn.DHLink(a=0.4, q_min=0.0, q_max=0.5)
     res = analytic_ik(robodyn.from_dh(rows, name="limited"), target)
-    assert res.solutions.shape == (0, 2)
+    assert res.q.shape == (0, 2) and not res.success
     assert "joint limits" in res.reason
 
 

@@ -59,18 +59,23 @@ _BOUNDARY_ULPS = 64
 class AnalyticIK:
     """All closed-form inverse-kinematics solutions for one target.
 
+    Named as every result with a verdict (docs/conventions.md, "Results").
+
     Attributes:
-        solutions: ``(k, n)`` joint positions (rad), each joint wrapped into
-            [−π, π) (or shifted by 2π into its limits); ``k`` is 2 inside the
+        q: ``(k, n)`` joint positions (rad), one row per solution, each joint wrapped
+            into [−π, π) (or shifted by 2π into its limits); ``k`` is 2 inside the
             workspace (the lecture's solution first: θ2 ∈ (0, π) about the plane
             normal, then its mirror θ1' = θ1 + 2γ, θ2' = −θ2), 1 on a workspace
             boundary (the two coincide: θ2 = 0 or π), 0 when unreachable.
-        reason: why there is no solution (empty when ``k > 0``).
+        success: ``True`` when there is at least one solution (``k > 0``).
+        reason: ``"solved"`` on success, else why there is no solution (out of reach,
+            off the plane, tilted, outside the joint limits).
         plane: ``(4, 4)`` the arm's plane frame P in base coordinates (module docstring).
         lengths: ``(l1, l2)`` or ``(l1, l2, l3)`` (m), the arm's link lengths.
     """
 
-    solutions: np.ndarray
+    q: np.ndarray
+    success: bool
     reason: str
     plane: np.ndarray
     lengths: tuple[float, ...]
@@ -280,11 +285,13 @@ def analytic_ik(model, target_pose, frame=None, *, tol: float = 1e-9) -> Analyti
             as unreachable.
 
     Returns:
-        :class:`AnalyticIK`: ``solutions`` ``(k, n)`` with k = 2 (both branches), 1 on
+        :class:`AnalyticIK` (not a bare array): ``q`` ``(k, n)``, one row per solution,
+        with k = 2 (both branches), 1 on
         a workspace boundary (the stretched θ2 = 0 or folded θ2 = π arm, within
         64 ulps of the reach; with l1 = l2 and the wrist on the first axis every θ1
-        works and the one with q1 = 0 is returned), 0 with ``reason`` saying why (out
-        of reach, off the plane, tilted, outside the joint limits). Solutions are
+        works and the one with q1 = 0 is returned), or 0 with ``success`` False and
+        ``reason`` saying why (out of reach, off the plane, tilted, outside the joint
+        limits); ``success`` True and ``reason`` ``"solved"`` otherwise. Solutions are
         wrapped into [−π, π) per joint, or shifted by whole turns into the joint
         limits; those that cannot be are dropped.
 
@@ -301,7 +308,7 @@ def analytic_ik(model, target_pose, frame=None, *, tol: float = 1e-9) -> Analyti
     if target is None:
         none = np.empty((0, model.n))
         none.setflags(write=False)
-        return AnalyticIK(none, reason, geo.plane, geo.lengths)
+        return AnalyticIK(none, False, reason, geo.plane, geo.lengths)
     x, y, phi = target
     l1, l2 = geo.lengths[:2]
     b1, b2 = geo.beta[:2]
@@ -326,4 +333,5 @@ def analytic_ik(model, target_pose, frame=None, *, tol: float = 1e-9) -> Analyti
         reason = f"all {len(pairs)} closed-form solutions lie outside the joint limits"
     sol = np.array(rows, dtype=np.float64).reshape(-1, model.n)
     sol.setflags(write=False)
-    return AnalyticIK(sol, reason, geo.plane, geo.lengths)
+    found = sol.shape[0] > 0
+    return AnalyticIK(sol, found, "solved" if found else reason, geo.plane, geo.lengths)
