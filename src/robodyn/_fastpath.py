@@ -2,7 +2,7 @@
 
 A fast path is an ``njit`` with an explicit signature built from these types, so Numba
 refuses (``TypeError``) anything but contiguous float64 vectors without compiling a new
-specialisation; it checks lengths and finiteness itself with :func:`vector_ok` and
+specialisation; it checks lengths and range itself with :func:`vector_ok` and
 reports ``ok``, and on ``not ok`` the public function takes its validating path, which
 raises the error that names the argument. That saves a second compiled call (~0.2 µs)
 on a ~2 µs budget. Under ``NUMBA_DISABLE_JIT=1`` the fast paths are skipped.
@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 from numba import config, njit, types
+from numba.core.typing.typeof import typeof_impl
 
 JIT_DISABLED = bool(config.DISABLE_JIT)
 VECTOR = types.float64[::1]
@@ -19,13 +20,29 @@ MATRIX = types.float64[:, ::1]
 PACKED = types.Array(types.float64, 2, "C", readonly=True)  # Model.packed
 GRAVITY = types.Array(types.float64, 1, "C", readonly=True)  # Model.gravity
 
+# The largest magnitude a state value (q, q̇, q̈, τ) may have, in SI units. Far beyond
+# any robot, and small enough that with the Model's bounds (robodyn.model: lengths
+# <= 1e4 m, masses <= 1e6 kg, ...) no product in a kernel comes near float64's 1.8e308
+# (the world-form ABA's bias forces grow like m |v|² |c| ~ 1e6 n⁶ (1e30)⁶ < 1e200 for
+# n < 100). See docs/conventions.md, "Accepted ranges".
+STATE_BOUND = 1e30
+
 
 @njit(cache=True, inline="always")
 def vector_ok(a, n):
-    """True when ``a`` has length ``n`` and only finite values."""
+    """True when ``a`` has length ``n`` and only values within ±STATE_BOUND (no NaN)."""
     if a.shape[0] != n:
         return False
     for j in range(n):
-        if not np.isfinite(a[j]):
+        if not abs(a[j]) <= STATE_BOUND:
             return False
     return True
+
+
+@typeof_impl.register(np.ma.MaskedArray)
+def _typeof_masked(val, c):
+    """A masked array is no plain array to a kernel: Numba's typeof would raise its own
+    ``NumbaTypeError`` past the fast paths' ``except TypeError``. Typed as an object,
+    it fails the explicit signatures with a ``TypeError``, so the validating path runs
+    and refuses it by name (``robodyn._validate.state``)."""
+    return None

@@ -7,6 +7,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ._fastpath import STATE_BOUND
+
 # Below this many samples a batch runs on one thread: thread start-up costs more.
 PARALLEL_THRESHOLD = 256
 _FLOAT64 = np.dtype(np.float64)  # a singleton: `is` is the cheapest test
@@ -15,8 +17,12 @@ _FLOAT64 = np.dtype(np.float64)  # a singleton: `is` is the cheapest test
 def state(model, value, name: str = "q") -> tuple[np.ndarray, tuple[int, ...]]:
     """``value`` as a C-contiguous float64 (N, n) array and its leading shape.
 
-    Accepts one state ``(n,)`` or a batch ``(..., n)``; raises ``ValueError`` naming
-    the argument, the shape it got and the shape it wanted.
+    Accepts one state ``(n,)`` or a batch ``(..., n)`` of real numbers (ints or floats),
+    each within ±``STATE_BOUND`` (1e30, docs/conventions.md); raises ``ValueError``
+    naming the argument: for a wrong shape (got and wanted), NaN/inf, values out of
+    range, and for what would otherwise be coerced silently: complex numbers (the
+    imaginary part would be dropped), a masked array (the mask cannot be honoured),
+    bools, strings and objects.
     """
     n = model.n
     if (
@@ -27,10 +33,10 @@ def state(model, value, name: str = "q") -> tuple[np.ndarray, tuple[int, ...]]:
         and value.flags.c_contiguous
     ):  # the common single state: a view, no copy
         flat = value.reshape(1, n)
-        if not _all_finite(flat):
-            raise ValueError(f"{name} contains non-finite values (NaN or inf)")
+        if not _all_within(flat, STATE_BOUND):
+            _range_error(flat, name)
         return flat, ()
-    a = np.asarray(value, dtype=np.float64)
+    a = real_array(value, name)
     if a.ndim == 0 or a.shape[-1] != n:
         raise ValueError(
             f"{name} must have shape ({n},) or (..., {n}) for model {model.name!r}, "
@@ -38,11 +44,55 @@ def state(model, value, name: str = "q") -> tuple[np.ndarray, tuple[int, ...]]:
         )
     lead = a.shape[:-1]
     flat = np.ascontiguousarray(a.reshape(math.prod(lead), n))
-    # A compiled loop is ~5x cheaper than np.isfinite(...).all() on one state; NumPy's
-    # vectorised test wins on large batches.
-    if not (_all_finite(flat) if flat.shape[0] < 1024 else np.isfinite(flat).all()):
-        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
+    # A compiled loop is ~5x cheaper than NumPy's vectorised test on one state; NumPy
+    # wins on large batches (NaN fails both comparisons).
+    ok = _all_within(flat, STATE_BOUND) if flat.shape[0] < 1024 else _np_within(flat)
+    if not ok:
+        _range_error(flat, name)
     return flat, lead
+
+
+def real_array(value, name: str) -> np.ndarray:
+    """``value`` as a float64 array, refusing what ``np.asarray`` would coerce silently.
+
+    Ints and floats pass; complex (imaginary part dropped), bool (True taken as 1),
+    strings (``"1.5"`` parsed), objects and masked arrays (mask ignored) raise a
+    ``ValueError`` naming ``name``.
+    """
+    if isinstance(value, np.ma.MaskedArray):
+        raise ValueError(f"{name} is a masked array; a mask cannot be honoured, pass plain values")
+    if isinstance(value, (bool, np.bool_, str, bytes)):
+        raise ValueError(f"{name} must be real numbers, got {type(value).__name__} {value!r}")
+    try:
+        a = np.asarray(value)
+    except (TypeError, ValueError) as e:  # e.g. ragged nested lists
+        raise ValueError(f"{name} must be an array of real numbers: {e}") from None
+    if a.dtype.kind not in "iuf":
+        what = _KIND_NAMES.get(a.dtype.kind, str(a.dtype))
+        raise ValueError(f"{name} must be real numbers (int or float), got {what} ({a.dtype})")
+    return a.astype(np.float64, copy=False)
+
+
+_KIND_NAMES = {
+    "c": "complex numbers (the imaginary part would be dropped)",
+    "b": "bools",
+    "U": "strings",
+    "S": "bytes",
+    "O": "Python objects",
+}
+
+
+def _np_within(flat) -> bool:
+    return bool(np.abs(flat).max(initial=0.0) <= STATE_BOUND)
+
+
+def _range_error(flat, name):
+    if not np.isfinite(flat).all():
+        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
+    raise ValueError(
+        f"{name} has values up to {np.abs(flat).max():.3g}, out of the accepted range "
+        f"±{STATE_BOUND:g} (docs/conventions.md, 'Accepted ranges')"
+    )
 
 
 def states(model, *named) -> tuple[list[np.ndarray], tuple[int, ...]]:
@@ -66,17 +116,17 @@ def states(model, *named) -> tuple[list[np.ndarray], tuple[int, ...]]:
 
 
 @njit(cache=True)
-def _all_finite(a):
+def _all_within(a, bound):
     for i in range(a.shape[0]):
         for j in range(a.shape[1]):
-            if not np.isfinite(a[i, j]):
+            if not abs(a[i, j]) <= bound:
                 return False
     return True
 
 
 def point(value, name: str = "point") -> np.ndarray:
     """A finite (3,) float64 vector."""
-    a = np.asarray(value, dtype=np.float64)
+    a = real_array(value, name)
     if a.shape != (3,):
         raise ValueError(f"{name} must have shape (3,), got shape {a.shape}")
     if not np.isfinite(a).all():
