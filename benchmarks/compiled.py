@@ -6,7 +6,7 @@ For Panda and UR5 (example-robot-data URDFs, rigid-body: ``actuators=False``, as
 Pinocchio's ``rnea``) and the built-in PUMA 560 (friction and motor inertia on; no
 Pinocchio model), it prints the median time of one call from Python (validation
 included) and the per-sample time of a 10^5 batch for the robot-specific compiled
-model (``robodyn.symbolic.compile``: the customized Newton-Euler model printed as
+model (``robodyn.symbolic.compile_dynamics``: the customized Newton-Euler model printed as
 straight-line Numba), against the generic kernel (``robodyn.inverse_dynamics``) and
 Pinocchio (``pin.rnea``; ``pin.rneaInParallel`` with as many threads as Numba uses,
 inputs laid out (nq, N) outside the timing), as ratios anchor / compiled (> 1: the
@@ -27,7 +27,7 @@ import numpy as np
 
 import robodyn
 from _common import median_time, robot_data, row
-from robodyn.symbolic import compile as compile_model
+from robodyn.symbolic import compile_dynamics
 
 
 def states(model, batch):
@@ -41,7 +41,7 @@ def states(model, batch):
 
 def bench(label, model, batch, repeat, threads, actuators, pin_model=None):
     start = time.perf_counter()
-    fast = compile_model(model, actuators=actuators)
+    fast = compile_dynamics(model, actuators=actuators)
     built = time.perf_counter() - start
     ops = fast.code.op_count
     print(

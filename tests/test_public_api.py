@@ -30,7 +30,8 @@ def test_lazy_names_load_on_use():
     import robodyn.symbolic
 
     assert robodyn.symbolic is robodyn.__getattr__("symbolic")
-    assert robodyn.compile is robodyn.symbolic.compile
+    assert robodyn.compile_dynamics is robodyn.symbolic.compile_dynamics
+    assert "compile" not in robodyn.__all__  # would shadow the builtin on import *
     try:
         robodyn.no_such_name  # noqa: B018
     except AttributeError as e:

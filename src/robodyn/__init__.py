@@ -65,7 +65,7 @@ from .statics import static_torques
 __version__ = "0.1.0"
 
 # Loaded on first use: SymPy costs ~0.3 s at import, and most users never need it.
-_LAZY = {"symbolic": None, "compile": "compile"}
+_LAZY = {"symbolic": None, "compile_dynamics": "compile_dynamics"}
 
 
 def __getattr__(name):
@@ -101,7 +101,7 @@ __all__ = [
     "center_of_mass",
     "com_jacobians",
     "compare_control",
-    "compile",
+    "compile_dynamics",
     "condition_number",
     "control",
     "coriolis_matrix",

@@ -1,5 +1,5 @@
 """Generated code (Python, Numba, C) against the numeric inverse dynamics, its batching
-and validation, the printed code against its operation count, and robodyn.compile.
+and validation, the printed code against its operation count, and robodyn.compile_dynamics.
 
 The C target is compiled with the system compiler when one is found (skipped with the
 reason otherwise). Under NUMBA_DISABLE_JIT=1 the Numba target runs as plain Python.
@@ -17,7 +17,7 @@ from symbolic_chains import random_states
 import robodyn
 from conftest import JIT_DISABLED
 from robodyn.symbolic import (
-    compile,
+    compile_dynamics,
     find_c_compiler,
     generate,
     lagrange,
@@ -144,11 +144,11 @@ def test_printed_code_has_exactly_the_counted_operations(target):
     assert {"mul": muls, "add": adds, "func": funcs} == code.op_count
 
 
-def test_compile_is_inverse_dynamics_compiled():
+def test_compile_dynamics_is_inverse_dynamics_compiled():
     model = robodyn.models.load("puma560")
     rng = np.random.default_rng(9)
     for actuators in (True, False):
-        f = compile(model, actuators=actuators)
+        f = compile_dynamics(model, actuators=actuators)
         assert f.code.target == "numba"
         count = 300 if not JIT_DISABLED else 20  # >= 256 takes the parallel loop
         q, qd, qdd = random_states(rng, model, count)

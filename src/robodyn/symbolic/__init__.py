@@ -14,15 +14,15 @@ or a readable symbol — m1, l1, lc1, I1zz, Ia1, Fv1 …):
   forms, the lectures' inertial / centrifugal / Coriolis / gravity split, LaTeX and a
   Markdown/LaTeX report;
 - :func:`generate`: straight-line Python, Numba or C with common sub-expressions
-  shared and its operation count; :func:`compile`: a robot's compiled inverse
-  dynamic model (``robodyn.compile``);
+  shared and its operation count; :func:`compile_dynamics`: a robot's compiled
+  inverse dynamic model (``robodyn.compile_dynamics``);
 - :func:`simplify`, :func:`compare`: the lectures' simplifications and their error.
 
 Conventions: docs/conventions.md; the symbolic page: docs/symbolic.md.
 """
 
 from .codegen import TARGETS, CompiledFunction, GeneratedCode, find_c_compiler, generate
-from .compiled import CompiledDynamics, compile
+from .compiled import CompiledDynamics, compile_dynamics
 from .equivalence import Equivalence, equivalent
 from .lagrange_method import LagrangeResult, lagrange
 from .latex import compact, report, tau_terms, to_latex
@@ -43,7 +43,7 @@ __all__ = [
     "TorqueError",
     "compact",
     "compare",
-    "compile",
+    "compile_dynamics",
     "equivalent",
     "find_c_compiler",
     "generate",

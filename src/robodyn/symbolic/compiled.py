@@ -1,4 +1,4 @@
-"""``robodyn.compile(model)``: a robot-specific inverse dynamic model in generated Numba.
+"""``robodyn.compile_dynamics(model)``: a robot-specific inverse dynamic model in generated Numba.
 
 The lectures' implementation advice (lecture notes 001, "Implementation": reduce the
 computational cost, implement recursively, eliminate non-contributing expressions)
@@ -23,7 +23,7 @@ from ..model import Model
 from .codegen import GeneratedCode, generate, load_module
 from .newton_euler_method import newton_euler
 
-__all__ = ["CompiledDynamics", "compile"]
+__all__ = ["CompiledDynamics", "compile_dynamics"]
 
 
 class CompiledDynamics:
@@ -68,7 +68,7 @@ class CompiledDynamics:
         return out.reshape((*lead, self.model.n))
 
 
-def compile(model: Model, actuators: bool = True) -> CompiledDynamics:
+def compile_dynamics(model: Model, *, actuators: bool = True) -> CompiledDynamics:
     """A compiled inverse dynamic model of ``model`` (see the module docstring).
 
     Args:
