@@ -282,9 +282,110 @@ def test_other_malformed_descriptions(xml, pattern):
         robodyn.load_urdf(xml)
 
 
-def test_missing_file_is_an_os_error(tmp_path):
-    with pytest.raises(FileNotFoundError):
+# --- sources that cannot be read and text that cannot be decoded (issue 11, item 3) ---
+
+
+def test_missing_file_is_a_model_error_naming_it(tmp_path):
+    with pytest.raises(ModelError, match=r"absent\.urdf: cannot read the file \(No such file"):
         robodyn.load_urdf(tmp_path / "absent.urdf")
+
+
+@pytest.mark.parametrize(
+    ("path", "pattern"),
+    [
+        ("", r"^'': not a file path \(empty or blank\)"),  # was IsADirectoryError: '.'
+        ("   ", r"^'   ': not a file path \(empty or blank\)"),
+        ("a\0b.urdf", r"^'a\\x00b\.urdf': a file path cannot contain a NUL byte"),
+        ("\ud800.urdf", r"^'\\ud800\.urdf': the path cannot be encoded"),
+        ("/dev/null", r"^/dev/null: is not a regular file"),
+    ],
+)
+def test_bad_paths_are_model_errors_naming_the_path(path, pattern):
+    with pytest.raises(ModelError, match=pattern):
+        robodyn.load_urdf(path)
+
+
+def test_a_directory_is_a_model_error(tmp_path):
+    with pytest.raises(ModelError, match=r": is a directory, not a URDF file"):
+        robodyn.load_urdf(tmp_path)
+
+
+def test_an_unreadable_file_is_a_model_error(tmp_path, monkeypatch):
+    # chmod 000 does not stop root, so the refusal of open() is simulated.
+    urdf = tmp_path / "locked.urdf"
+    urdf.write_text(_chain())
+
+    def refuse(*_args, **_kwargs):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(robodyn.io._source, "open", refuse, raising=False)
+    with pytest.raises(
+        ModelError, match=r"locked\.urdf: cannot read the file \(Permission denied"
+    ):
+        robodyn.load_urdf(urdf)
+
+
+def test_a_file_or_text_over_the_size_cap_is_refused_unread(tmp_path):
+    big = tmp_path / "big.urdf"
+    with open(big, "wb") as f:
+        f.truncate(robodyn.io.urdf.MAX_BYTES + 1)  # sparse: costs no disk
+    with pytest.raises(ModelError, match=r"big\.urdf: 16777217 bytes is larger than the 16 MiB"):
+        robodyn.load_urdf(big)
+    text = "<robot>" + " " * robodyn.io.urdf.MAX_BYTES + "</robot>"
+    with pytest.raises(ModelError, match=r"<string>: \d+ bytes is larger than the 16 MiB"):
+        robodyn.load_urdf(text)
+
+
+@pytest.mark.parametrize("encoding", ["klingon", "shift_jis", "utf-32"])
+def test_unreadable_declared_encoding_is_a_model_error(encoding):
+    # klingon: LookupError, shift_jis / utf-32: expat's ValueError, before the fix.
+    xml = _chain().replace('<?xml version="1.0"?>', f'<?xml version="1.0" encoding="{encoding}"?>')
+    with pytest.raises(ModelError, match=r"<string>: the encoding in the XML declaration"):
+        robodyn.load_urdf(xml.encode())
+
+
+def test_text_with_a_lone_surrogate_is_a_model_error():
+    xml = _chain().replace('name="t"', 'name="\ud800"')
+    with pytest.raises(ModelError, match=r"<string>: character \d+ \('\\ud800'\) is not valid"):
+        robodyn.load_urdf(xml)
+
+
+def test_huge_inertia_is_a_model_error_not_a_lin_alg_error():
+    # 1e308 everywhere made i + i.T overflow to inf: LinAlgError "Eigenvalues did not
+    # converge"; 1e308 on the diagonal alone was returned as an inf inertia.
+    full = '<inertia ixx="1e308" ixy="1e308" ixz="1e308" iyy="1e308" iyz="1e308" izz="1e308"/>'
+    for inertia in (full, _diag("1e308", "1e308", "1e308")):
+        xml = _robot(
+            '<link name="base"/>', _link("arm", inertia=inertia), _joint("j", "base", "arm")
+        )
+        with pytest.raises(
+            ModelError, match=r"<string>: link 'arm' \(line 4\): .*at most 1e\+100"
+        ):
+            robodyn.load_urdf(xml)
+
+
+def test_huge_axis_is_normalised_without_overflow():
+    m = robodyn.load_urdf(_chain('<axis xyz="0 1e308 1e308"/>'))
+    np.testing.assert_allclose(m.axis[0], [0, 2**-0.5, 2**-0.5], rtol=0, atol=1e-15)
+
+
+def test_a_source_of_another_type_is_a_value_error():
+    with pytest.raises(ValueError, match=r"source must be a path or URDF XML .* got int"):
+        robodyn.load_urdf(5)
+
+
+@pytest.mark.parametrize(
+    ("option", "pattern"),
+    [
+        ({"inertia_rtol": "a"}, r"inertia_rtol must be a number >= 0, got 'a'"),
+        ({"inertia_atol": -1.0}, r"inertia_atol must be a finite number >= 0"),
+        ({"gravity": [0, 0]}, r"gravity must be a finite 3-vector"),
+        ({"name": 3}, r"name must be a str or None, got int"),
+    ],
+)
+def test_bad_options_are_value_errors_naming_them(option, pattern):
+    with pytest.raises(ValueError, match=pattern):
+        robodyn.load_urdf(_chain(), **option)
 
 
 # --- what a good description becomes ----------------------------------------------
@@ -551,13 +652,20 @@ def test_example_robots_match_pinocchio(example_urdf, robot):
         np.testing.assert_allclose(m.inertia[i], inertia.inertia, rtol=0, atol=1e-12)
 
 
-def test_only_fixed_joints_gives_a_model_without_joints():
+def test_no_moving_joint_is_a_model_error_naming_the_file(tmp_path):
+    # issue 11, item 4: it loaded as a 0-joint model and `robodyn report` died later.
     xml = _robot(
         '<link name="a"/>', _link("b"), _joint("f", "a", "b", "fixed", '<origin xyz="1 0 0"/>')
     )
-    m = robodyn.load_urdf(xml)
-    assert m.n == 0 and m.frame_names == ("a", "b")
-    np.testing.assert_array_equal(m.frame_placement[1], [[1, 0, 0, 1], *np.eye(4)[1:]])
+    urdf = tmp_path / "rigid.urdf"
+    urdf.write_text(xml)
+    message = r"no moving joint; robodyn models need at least one revolute or prismatic joint"
+    with pytest.raises(ModelError, match=rf"^<string>: {message}"):
+        robodyn.load_urdf(xml)
+    with pytest.raises(ModelError, match=rf"rigid\.urdf: {message}"):
+        robodyn.load_urdf(urdf)
+    with pytest.raises(ModelError, match=rf"^<string>: {message}"):
+        robodyn.load_urdf(_robot('<link name="alone"/>'))
 
 
 def test_mimic_inside_a_fixed_joint_is_ignored():

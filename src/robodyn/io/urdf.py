@@ -34,29 +34,33 @@ root link and the links fixed to it.
 
 Untrusted input. Files are parsed with the standard library's expat and rejected if
 they contain a document type declaration (``<!DOCTYPE ...>``) or an entity
-declaration, so entity-expansion bombs and external entities never expand. Every
-error is a :class:`ModelError` whose message names the file (``"<string>"`` for XML
-text), the element and its line.
+declaration, so entity-expansion bombs and external entities never expand. A file or
+text over :data:`MAX_BYTES` (16 MiB, 80 times the largest URDF of example-robot-data)
+is refused before it is read. Every error about the description — a file that cannot
+be read (missing, a directory, unreadable, an empty or NUL-containing path), text that
+is not Unicode, an unknown or unsupported encoding, malformed XML, a bad element — is
+a :class:`ModelError` whose message names the file (``"<string>"`` for XML text), the
+element and its line where there is one.
 """
 
 from __future__ import annotations
 
 import math
 import os
-import pathlib
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
-from xml.etree.ElementTree import Element, TreeBuilder
-from xml.parsers import expat
+from xml.etree.ElementTree import Element
 
 import numpy as np
 
 from ..inertia import check_inertia, combine, rotate
 from ..model import Actuator, Model, ModelBuilder, ModelError
 from ..spatial import rpy, transform
+from ._source import MAX_BYTES, Document, parse_xml, read_source
 
-__all__ = ["load_urdf"]
+__all__ = ["MAX_BYTES", "load_urdf"]
+
 
 # URDF joint type -> robodyn joint kind (None: merged away).
 _JOINT_TYPES = {
@@ -67,54 +71,6 @@ _JOINT_TYPES = {
 }
 _UNSUPPORTED = ("floating", "planar")
 _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
-
-
-class _Document:
-    """The parsed XML tree, the line of each element and the label used in messages."""
-
-    def __init__(self, root: Element, lines: dict, label: str):
-        self.root = root
-        self.lines = lines
-        self.label = label
-
-    def where(self, what: str, elem: Element) -> str:
-        """``"<label>: <what> (line N)"``: the prefix of every message about ``elem``."""
-        return f"{self.label}: {what} (line {self.lines.get(elem, '?')})"
-
-
-def _parse_xml(data, label: str) -> _Document:
-    """Parse XML bytes or text with expat, refusing DTDs and entities; keep line numbers."""
-    builder = TreeBuilder()
-    lines: dict = {}
-    parser = expat.ParserCreate()
-
-    def start(tag, attrs):
-        lines[builder.start(tag, attrs)] = parser.CurrentLineNumber
-
-    def end(tag):
-        builder.end(tag)
-
-    def forbidden(*_args):
-        raise ModelError(
-            f"{label}: line {parser.CurrentLineNumber}: DTDs and entities (<!DOCTYPE ...>, "
-            "<!ENTITY ...>) are not allowed in a URDF; the document is refused as unsafe"
-        )
-
-    parser.StartElementHandler = start
-    parser.EndElementHandler = end
-    parser.StartDoctypeDeclHandler = forbidden
-    parser.EntityDeclHandler = forbidden
-    parser.UnparsedEntityDeclHandler = forbidden
-    parser.ExternalEntityRefHandler = forbidden
-    parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
-    try:
-        parser.Parse(data, True)
-    except expat.ExpatError as e:
-        raise ModelError(
-            f"{label}: line {e.lineno}, column {e.offset + 1}: malformed XML "
-            f"({expat.ErrorString(e.code)})"
-        ) from None
-    return _Document(builder.close(), lines, label)
 
 
 # --- attribute readers ---------------------------------------------------------
@@ -132,7 +88,7 @@ def _to_float(token: str, ctx: str) -> float:
     raise ModelError(f"{ctx}: {token!r} is not a number")
 
 
-def _floats(doc: _Document, elem: Element, attr: str, count: int, owner: str, default=None):
+def _floats(doc: Document, elem: Element, attr: str, count: int, owner: str, default=None):
     """Attribute ``attr`` of ``elem`` as ``count`` finite floats (a (count,) array)."""
     text = elem.get(attr)
     if text is None:
@@ -150,14 +106,14 @@ def _float(doc, elem, attr, owner, default=None) -> float:
     return float(_floats(doc, elem, attr, 1, owner, None if default is None else [default])[0])
 
 
-def _name(doc: _Document, elem: Element, what: str) -> str:
+def _name(doc: Document, elem: Element, what: str) -> str:
     name = elem.get("name")
     if not name:
         raise ModelError(f"{doc.where(what, elem)}: <{elem.tag}> needs a non-empty 'name'")
     return name
 
 
-def _child(doc: _Document, elem: Element, tag: str, owner: str, required: bool = False):
+def _child(doc: Document, elem: Element, tag: str, owner: str, required: bool = False):
     """The single ``<tag>`` child of ``elem`` (None if absent and not ``required``)."""
     found = elem.findall(tag)
     if len(found) > 1:
@@ -169,7 +125,7 @@ def _child(doc: _Document, elem: Element, tag: str, owner: str, required: bool =
     return found[0]
 
 
-def _origin(doc: _Document, elem: Element, owner: str) -> np.ndarray:
+def _origin(doc: Document, elem: Element, owner: str) -> np.ndarray:
     """The (4, 4) transform of ``elem``'s ``<origin xyz rpy>`` child (identity if absent)."""
     o = _child(doc, elem, "origin", owner)
     if o is None:
@@ -207,7 +163,7 @@ class _Joint:
     mimic: tuple | None = None  # (mimicked joint name, multiplier, offset)
 
 
-def _read_link(doc: _Document, elem: Element, rtol: float, atol: float) -> _Link:
+def _read_link(doc: Document, elem: Element, rtol: float, atol: float) -> _Link:
     name = _name(doc, elem, "link")
     owner = f"link {name!r}"
     link = _Link(name, elem, doc.where(owner, elem))
@@ -228,7 +184,7 @@ def _read_link(doc: _Document, elem: Element, rtol: float, atol: float) -> _Link
     return link
 
 
-def _read_joint(doc: _Document, elem: Element) -> _Joint:
+def _read_joint(doc: Document, elem: Element) -> _Joint:
     name = _name(doc, elem, "joint")
     owner = f"joint {name!r}"
     here = doc.where(owner, elem)
@@ -260,10 +216,10 @@ def _read_joint(doc: _Document, elem: Element) -> _Joint:
         if ax_elem is None
         else _floats(doc, ax_elem, "xyz", 3, owner, default=(1.0, 0.0, 0.0))
     )
-    norm = float(np.linalg.norm(axis))
-    if norm < 1e-12:
+    if np.abs(axis).max() < 1e-12:
         raise ModelError(f"{here}: <axis xyz> of a {jtype} joint must not be zero, got {axis}")
-    joint.axis = axis / norm
+    axis = axis / np.abs(axis).max()  # first scaled to 1, so the norm cannot overflow
+    joint.axis = axis / np.linalg.norm(axis)
 
     lim = _child(doc, elem, "limit", owner)
     if lim is not None:
@@ -303,7 +259,7 @@ def _read_joint(doc: _Document, elem: Element) -> _Joint:
 # --- the tree ---------------------------------------------------------------------
 
 
-def _tree(doc: _Document, links: dict, joints: dict):
+def _tree(doc: Document, links: dict, joints: dict):
     """Check the links form one tree; return (root, children) with children in file order."""
     parent_joint: dict = {}
     children: dict = {name: [] for name in links}
@@ -353,7 +309,7 @@ def _tree(doc: _Document, links: dict, joints: dict):
     return roots[0], children
 
 
-def _read_document(doc: _Document, rtol: float, atol: float):
+def _read_document(doc: Document, rtol: float, atol: float):
     root = doc.root
     if root.tag != "robot":
         raise ModelError(f"{doc.where(f'<{root.tag}>', root)}: the root element must be <robot>")
@@ -375,7 +331,7 @@ def _read_document(doc: _Document, rtol: float, atol: float):
     return links, joints
 
 
-def _assemble(doc: _Document, links: dict, joints: dict, builder: ModelBuilder) -> None:
+def _assemble(doc: Document, links: dict, joints: dict, builder: ModelBuilder) -> None:
     """Walk the tree from the root, merging fixed joints, and fill ``builder``."""
     root, children = _tree(doc, links, joints)
     body = {root: -1}  # link -> index of the moving joint whose body it belongs to
@@ -397,6 +353,11 @@ def _assemble(doc: _Document, links: dict, joints: dict, builder: ModelBuilder) 
         stack.extend(reversed(children[j.child]))
 
     n = len(moving)
+    if n == 0:
+        raise ModelError(
+            f"{doc.label}: no moving joint; robodyn models need at least one revolute or "
+            "prismatic joint"
+        )
     mass = np.zeros(n)
     com = np.zeros((n, 3))
     inertia = np.zeros((n, 3, 3))
@@ -440,6 +401,23 @@ def _assemble(doc: _Document, links: dict, joints: dict, builder: ModelBuilder) 
         builder.add_mimic(j.name, target, multiplier, offset)
 
 
+def _check_options(name, gravity, inertia_rtol, inertia_atol) -> None:
+    """ValueError naming the ``load_urdf`` option that is not what it must be."""
+    if name is not None and not isinstance(name, str):
+        raise ValueError(f"name must be a str or None, got {type(name).__name__}")
+    for what, tol in (("inertia_rtol", inertia_rtol), ("inertia_atol", inertia_atol)):
+        if isinstance(tol, bool) or not isinstance(tol, (int, float, np.floating, np.integer)):
+            raise ValueError(f"{what} must be a number >= 0, got {tol!r}")
+        if not 0.0 <= float(tol) < math.inf:
+            raise ValueError(f"{what} must be a finite number >= 0, got {tol!r}")
+    try:
+        g = np.asarray(gravity, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"gravity must be a 3-vector of numbers, got {gravity!r}") from None
+    if g.shape != (3,) or not np.isfinite(g).all():
+        raise ValueError(f"gravity must be a finite 3-vector (m/s²), got {gravity!r}")
+
+
 def load_urdf(
     source: str | os.PathLike,
     *,
@@ -453,7 +431,8 @@ def load_urdf(
     Args:
         source: path (``str`` or path-like) of a ``.urdf`` file, or the XML itself
             (a ``str`` or ``bytes`` whose first non-blank character is ``<``; leading
-            blanks are dropped, and line numbers in messages count from there).
+            blanks are dropped, and line numbers in messages count from there). At
+            most :data:`MAX_BYTES` (16 MiB).
         name: the model's name; default the ``<robot name>``.
         gravity: (3,) gravity in the base (root link) frame, m/s².
         inertia_rtol, inertia_atol: tolerances under which an unphysical inertia is
@@ -466,33 +445,27 @@ def load_urdf(
         docstring). ``model.source`` is the file path (``"<string>"`` for XML text).
 
     Raises:
-        ModelError: a malformed or unsupported description; the message names the file,
-            the element and its line.
-        OSError: the file cannot be read.
+        ModelError: a file that cannot be read, or a malformed, unsupported or unsafe
+            description, or one without a moving joint; the message names the file, and
+            the element and its line where there is one.
+        ValueError: ``source`` is neither a path nor XML, or an option is invalid.
     """
-    if isinstance(source, bytes):
-        label, data = "<string>", source.lstrip()
-    elif isinstance(source, str) and source.lstrip().startswith("<"):
-        label, data = "<string>", source.lstrip()
-    elif isinstance(source, (str, os.PathLike)):
-        path = pathlib.Path(source)
-        label, data = str(path), path.read_bytes()
-    else:
-        raise TypeError(f"source must be a path or a URDF XML string, got {type(source).__name__}")
-    doc = _parse_xml(data, label)
+    _check_options(name, gravity, inertia_rtol, inertia_atol)
+    label, data = read_source(source)
+    doc = parse_xml(data, label)
     links, joints = _read_document(doc, inertia_rtol, inertia_atol)
     robot_name = name if name is not None else (doc.root.get("name") or "robot")
-    builder = ModelBuilder(
-        robot_name,
-        gravity=gravity,
-        source=label,
-        inertia_rtol=inertia_rtol,
-        inertia_atol=inertia_atol,
-    )
     try:
+        builder = ModelBuilder(
+            robot_name,
+            gravity=gravity,
+            source=label,
+            inertia_rtol=inertia_rtol,
+            inertia_atol=inertia_atol,
+        )
         _assemble(doc, links, joints, builder)
         return builder.build()
-    except ModelError as e:
-        if str(e).startswith(label):
+    except ValueError as e:  # ModelError included: a builder's check, prefixed with the file
+        if isinstance(e, ModelError) and str(e).startswith(label):
             raise
         raise ModelError(f"{label}: {e}") from None
