@@ -48,8 +48,8 @@ def test_puma_dependencies_are_found_numerically(puma, puma_table, rng):
         robodyn.mass_matrix(puma, moved), robodyn.mass_matrix(puma, q), rtol=0, atol=1e-12
     )
     np.testing.assert_allclose(
-        robodyn.gravity_torque(puma, moved, actuators=False),
-        robodyn.gravity_torque(puma, q, actuators=False),
+        robodyn.gravity_torque(puma, moved),
+        robodyn.gravity_torque(puma, q),
         rtol=0,
         atol=1e-12,
     )
@@ -66,21 +66,21 @@ def test_puma_table_memory_and_error_bound(puma_table):
     b_values = 9**4 * 6 + 9**3 * 4 + 9**2 * 5 + 9 * 2 + 4
     g_values = 9**4 * 4 + 2
     assert puma_table.memory_bytes == 8 * (b_values + g_values)  # 551,640 bytes
-    err = puma_table.max_error(COUNT, seed=1)
+    err = puma_table.max_error(count=COUNT, seed=1)
     assert err.count == COUNT
     # Measured on 1000 states: max |B̂ − B| 0.099 kg m² (1.9 % of max |B|),
     # max |Ĝ − G| 0.30 N m (0.65 %).
-    assert err.mass_matrix < 0.12
-    assert err.gravity_torque < 0.4
-    assert err.mass_matrix_relative < 0.025
+    assert err.mass_matrix_error < 0.12
+    assert err.gravity_error < 0.4
+    assert err.mass_matrix_relative_error < 0.025
 
 
 @pytest.mark.parametrize("method, order", [("linear", 2.0), ("cubic", 2.5)])
 def test_table_error_shrinks_as_the_grid_is_refined(puma, method, order):
     grids = (5, 9) if JIT_DISABLED else (5, 9, 17)
-    errors = [lookup_table(puma, g, method=method).max_error(COUNT, seed=2) for g in grids]
-    eb = [e.mass_matrix for e in errors]
-    eg = [e.gravity_torque for e in errors]
+    errors = [lookup_table(puma, g, method=method).max_error(count=COUNT, seed=2) for g in grids]
+    eb = [e.mass_matrix_error for e in errors]
+    eg = [e.gravity_error for e in errors]
     # Halving the step divides the error by about 2^order (measured: linear 3.2, 3.8
     # on B; cubic 5.7, 6.0 on B and 6.6, 6.2 on G).
     for a, b in itertools.pairwise(eb):
@@ -132,10 +132,10 @@ def test_table_coriolis_from_the_interpolated_mass_matrix(puma, puma_table, rng)
     friction = passive_torque(puma, q, qd)
     np.testing.assert_allclose(rigid - friction, c, rtol=0, atol=1e-6)
     # ...and it approaches the exact Coriolis vector as the grid is refined.
-    e9 = puma_table.max_error(COUNT, seed=3).velocity_terms
-    e17 = lookup_table(puma, 5 if JIT_DISABLED else 17).max_error(COUNT, seed=3)
+    e9 = puma_table.max_error(count=COUNT, seed=3).velocity_terms_error
+    e17 = lookup_table(puma, 5 if JIT_DISABLED else 17).max_error(count=COUNT, seed=3)
     if not JIT_DISABLED:
-        assert e17.velocity_terms < 0.5 * e9  # measured 0.475 -> 0.152 N m at 1 rad/s
+        assert e17.velocity_terms_error < 0.5 * e9  # measured 0.475 -> 0.152 N m at 1 rad/s
     no_c = lookup_table(puma, 5, coriolis=False)
     np.testing.assert_allclose(
         no_c.nonlinear_effects(q, qd) - no_c.gravity_torque(q), friction, rtol=1e-12
@@ -153,8 +153,8 @@ def test_periodic_joints_wrap(example_urdf, rng):
     shifted = q + 2 * np.pi * rng.integers(-3, 4, (50, 2))
     np.testing.assert_allclose(table.mass_matrix(shifted), table.mass_matrix(q), 0, 1e-12)
     np.testing.assert_allclose(table.gravity_torque(shifted), table.gravity_torque(q), 0, 1e-12)
-    err = table.max_error(COUNT)
-    assert err.mass_matrix_relative < 1e-3 and err.gravity_torque_relative < 1e-3
+    err = table.max_error(count=COUNT)
+    assert err.mass_matrix_relative_error < 1e-3 and err.gravity_relative_error < 1e-3
 
 
 def test_lookup_table_arguments_are_checked(puma):
@@ -175,7 +175,7 @@ def test_lookup_table_arguments_are_checked(puma):
         lookup_table(unlimited, 5)
     table = lookup_table(unlimited, 5, ranges={2: (0.2, 0.8)})
     assert table.mass_matrix_joints == (2,)
-    assert table.max_error(COUNT).mass_matrix < 1e-12
+    assert table.max_error(count=COUNT).mass_matrix_error < 1e-12
     with pytest.raises(ValueError, match="q"):
         lookup_table(puma, 3).mass_matrix(np.zeros(5))
 
@@ -189,20 +189,45 @@ def test_simplified_models_and_their_errors(puma):
     assert np.all(light.inertia[4:] == 0) and "joint5" in light.name
     no_friction = simplified(puma, drop_friction=True)
     assert np.all(no_friction.viscous == 0) and np.all(no_friction.coulomb_pos == 0)
-    err = dynamics_error(no_friction, puma, COUNT)
-    assert err.mass_matrix == 0.0 and err.gravity_torque == 0.0
-    assert err.velocity_terms > 1.0  # the friction it dropped (PUMA joint 1: ~25 N m)
+    err = dynamics_error(puma, no_friction, count=COUNT)
+    assert err.mass_matrix_error == 0.0 and err.gravity_error == 0.0
+    assert err.velocity_terms_error > 1.0  # the friction it dropped (PUMA joint 1: ~25 N m)
     no_rotor = simplified(puma, drop_rotor_inertia=True)
-    err = dynamics_error(no_rotor, puma, COUNT)
-    assert err.mass_matrix == pytest.approx(puma.armature.max(), rel=1e-12)
-    assert err.gravity_torque == 0.0
-    assert dynamics_error(light, puma, COUNT).mass_matrix > 0.0
+    err = dynamics_error(puma, no_rotor, count=COUNT)
+    assert err.mass_matrix_error == pytest.approx(puma.armature.max(), rel=1e-12)
+    assert err.gravity_error == 0.0
+    assert dynamics_error(puma, light, count=COUNT).mass_matrix_error > 0.0
     same = simplified(puma)
     np.testing.assert_array_equal(same.mass, puma.mass)
     with pytest.raises(ValueError, match="drop_bodies_below"):
         simplified(puma, drop_bodies_below=-1.0)
     with pytest.raises(ValueError, match="drop_friction"):
         simplified(puma, drop_friction="yes")
+
+
+def test_simplified_takes_the_symbolic_options(puma):
+    """One option set, one spelling: robodyn.simplified and robodyn.symbolic.simplify."""
+    import inspect
+
+    from robodyn.symbolic import simplify
+
+    def options(f):
+        sig = inspect.signature(f).parameters.values()
+        return {p.name: p.default for p in sig if p.kind is p.KEYWORD_ONLY}
+
+    assert options(simplified) == options(simplify)
+    with pytest.raises(ValueError, match="small_angle"):
+        simplified(puma, small_angle=True)
+    # The PUMA model's bodies 5 and 6: largest principal moments 4e-4 and 1.5e-4 kg m².
+    point = simplified(puma, drop_inertia_below=1e-3)
+    small = np.linalg.eigvalsh(puma.inertia).max(axis=1) < 1e-3
+    np.testing.assert_array_equal(small, [False] * 4 + [True] * 2)
+    np.testing.assert_array_equal(point.mass, puma.mass)
+    np.testing.assert_array_equal(point.inertia[small], 0.0)
+    np.testing.assert_array_equal(point.inertia[~small], puma.inertia[~small])
+    no_spring = simplified(puma, drop_stiffness=True, drop_rotor_inertia=True)
+    assert np.all(no_spring.stiffness == 0) and np.all(no_spring.armature == 0)
+    np.testing.assert_array_equal(no_spring.viscous, puma.viscous)
 
 
 def test_small_angle_model_of_the_one_dof_arm():
@@ -213,10 +238,10 @@ def test_small_angle_model_of_the_one_dof_arm():
     np.testing.assert_allclose(lin.gravity_stiffness, [[3.75]], rtol=1e-8)
     np.testing.assert_allclose(lin.gravity_torque(np.array([0.2])), [3.75 * 0.2], rtol=1e-8)
     # Its error within ±0.1 rad is 3.75 (θ − sin θ) at the ends: 6.25e-4 N m.
-    err = dynamics_error(lin, arm, COUNT, ranges={0: (-0.1, 0.1)})
-    assert err.gravity_torque == pytest.approx(3.75 * (0.1 - np.sin(0.1)), rel=2e-2)
-    assert err.gravity_torque < 3.75 * (0.1 - np.sin(0.1)) * (1 + 1e-6)
-    assert err.mass_matrix < 1e-15
+    err = dynamics_error(arm, lin, count=COUNT, ranges={0: (-0.1, 0.1)})
+    assert err.gravity_error == pytest.approx(3.75 * (0.1 - np.sin(0.1)), rel=2e-2)
+    assert err.gravity_error < 3.75 * (0.1 - np.sin(0.1)) * (1 + 1e-6)
+    assert err.mass_matrix_error < 1e-15
 
 
 def test_small_angle_about_a_reference_configuration(puma, rng):
@@ -225,7 +250,7 @@ def test_small_angle_about_a_reference_configuration(puma, rng):
     np.testing.assert_allclose(lin.mass_matrix(q_ref + 0.3), robodyn.mass_matrix(puma, q_ref))
     dq = 1e-4 * rng.normal(size=6)
     # First order: the error of G is O(|δq|²).
-    exact = robodyn.gravity_torque(puma, q_ref + dq, actuators=False)
+    exact = robodyn.gravity_torque(puma, q_ref + dq)
     approx = lin.gravity_torque(q_ref + dq) - puma.stiffness * (q_ref + dq - puma.rest)
     assert np.abs(approx - exact).max() < 1e-6
     np.testing.assert_allclose(lin.gravity_stiffness, lin.gravity_stiffness.T, rtol=0, atol=0)

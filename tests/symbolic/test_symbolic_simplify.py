@@ -100,3 +100,30 @@ def test_compare_takes_models_results_and_callables(puma, rng):
     assert err.max.max() < 1e-10  # the symbolic model is the numeric one
     err = compare(exact, lambda q, qd, qdd: np.zeros_like(q), (q, qd, qdd))
     np.testing.assert_allclose(err.max, err.exact_max)
+
+
+@pytest.mark.parametrize(
+    "options",
+    [
+        {"drop_friction": True},
+        {"drop_rotor_inertia": True},
+        {"drop_stiffness": True},
+        {"drop_bodies_below": 0.5},
+        {"drop_inertia_below": 0.01},
+    ],
+)
+def test_each_option_means_what_robodyn_simplified_means(options, rng):
+    """The same option, the same simplification: symbolic vs numeric (``simplified``)."""
+    import dataclasses
+
+    base = robodyn.models.load("puma560")
+    sprung = base.replace(  # springs, so that drop_stiffness has something to drop
+        actuators=[dataclasses.replace(a, stiffness=3.0, rest=0.2) for a in base.actuators]
+    )
+    simple = simplify(newton_euler(sprung), **options)
+    numeric = robodyn.simplified(sprung, **options)
+    assert numeric.name != sprung.name  # something was dropped
+    q, qd, qdd = random_states(rng, sprung, 30)
+    want = robodyn.inverse_dynamics(numeric, q, qd, qdd)
+    np.testing.assert_allclose(_torques(simple, q, qd, qdd), want, atol=1e-11)
+    assert np.abs(want - robodyn.inverse_dynamics(sprung, q, qd, qdd)).max() > 1e-3

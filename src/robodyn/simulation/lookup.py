@@ -402,7 +402,7 @@ class LookupTable:
             return mass_matrix(model, q, actuators=act)[:, iu[0], iu[1]]
 
         def g_fn(q):
-            return gravity_torque(model, q, actuators=False)
+            return gravity_torque(model, q)
 
         rng = np.random.default_rng(seed)
         names = model.joint_names
@@ -509,7 +509,7 @@ class LookupTable:
         c, _ = self._velocity_terms(qs, qds)
         out = c + self._gravity(qs)
         if self.actuators:
-            out = out + passive_torque(self.model, qs, qds, self.v_eps)
+            out = out + passive_torque(self.model, qs, qds, v_eps=self.v_eps)
         return out.reshape((*lead, self.n))
 
     def inverse_dynamics(self, q, qd, qdd) -> np.ndarray:
@@ -525,19 +525,25 @@ class LookupTable:
             b = self._full(upper)
         out = np.einsum("sij,sj->si", b, qdds) + c + self._gravity(qs)
         if self.actuators:
-            out = out + passive_torque(self.model, qs, qds, self.v_eps)
+            out = out + passive_torque(self.model, qs, qds, v_eps=self.v_eps)
         return out.reshape((*lead, self.n))
 
-    def max_error(self, count: int = 1000, seed: int = 0, speed: float = 1.0) -> DynamicsError:
+    def max_error(self, *, count: int = 1000, seed: int = 0, speed: float = 1.0) -> DynamicsError:
         """The table's largest errors against its exact model on ``count`` random states.
 
         States uniform over the table's ranges (every joint, tabulated or not), joint
-        speeds in ``±speed`` for the velocity terms; see
-        :func:`robodyn.simplify.dynamics_error`.
+        speeds in ``±speed`` for the velocity terms: ``dynamics_error(self.model, self,
+        ...)`` (:func:`robodyn.simulation.simplification.dynamics_error`).
         """
         ranges = {j: (self.ranges[j, 0], self.ranges[j, 1]) for j in range(self.n)}
         return dynamics_error(
-            self, self.model, count, seed, ranges=ranges, actuators=self.actuators, speed=speed
+            self.model,
+            self,
+            count=count,
+            seed=seed,
+            ranges=ranges,
+            actuators=self.actuators,
+            speed=speed,
         )
 
 

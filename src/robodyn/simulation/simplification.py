@@ -6,25 +6,27 @@ small θ — and the error this introduces must be compensated by an on-line reg
 Here, numerically (no symbolic module exists yet):
 
 - :func:`simplified` returns a new :class:`robodyn.Model` (via ``Model.replace``) with
-  small bodies, friction, rotor inertia or springs dropped; it is a Model, so every
-  algorithm and every controller takes it;
+  small bodies, small inertias, friction, rotor inertia or springs dropped; it is a
+  Model, so every algorithm and every controller takes it. Its options are those of
+  :func:`robodyn.symbolic.simplify`, with the same names and meanings;
 - :func:`small_angle` returns a :class:`SmallAngleModel`, the dynamic model linearised
   about a reference configuration, as a dynamics provider (:mod:`robodyn.control`);
 - :func:`dynamics_error` measures any of them (or a look-up table, or any provider)
   against the exact model on random states: "simplified models are separate, named, and
-  always come with a measured error" (docs: DESIGN.md).
+  always come with a measured error" (docs: DESIGN.md). Exact model first, as in
+  :func:`robodyn.symbolic.compare`; :meth:`robodyn.LookupTable.max_error` calls it.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..dynamics import gravity_torque, inverse_dynamics, mass_matrix, potential_energy
 from ..dynamics.friction import passive_torque
-from ..model import PRISMATIC, REVOLUTE, Actuator, Model
+from ..model import PRISMATIC, REVOLUTE, Model
 from .control import as_dynamics
 
 __all__ = [
@@ -40,17 +42,26 @@ __all__ = [
 def simplified(
     model: Model,
     *,
+    small_angle: bool = False,
     drop_bodies_below: float | None = None,
+    drop_inertia_below: float | None = None,
     drop_friction: bool = False,
     drop_rotor_inertia: bool = False,
     drop_stiffness: bool = False,
 ) -> Model:
     """A copy of ``model`` with the lectures' simplifications applied.
 
+    The options are :func:`robodyn.symbolic.simplify`'s, with the same names.
+
     Args:
         model: the exact model.
+        small_angle: must be False here: a Model has no sin q to replace. The numeric
+            small-angle model is :func:`small_angle` (a dynamics provider, not a Model);
+            ``True`` raises ``ValueError`` saying so.
         drop_bodies_below: bodies lighter than this (kg) lose their mass and inertia
             (mass 0, CoM at the joint origin, inertia 0); ``None`` keeps them all.
+        drop_inertia_below: bodies whose largest principal moment about the CoM is below
+            this (kg·m²) keep their mass as a point mass at the CoM (inertia 0).
         drop_friction: set viscous and Coulomb friction to zero.
         drop_rotor_inertia: set the motors' rotor inertia to zero (the armature N² I_m
             leaves B(q)); the gear ratios stay.
@@ -64,46 +75,27 @@ def simplified(
     """
     if not isinstance(model, Model):
         raise ValueError(f"model must be a robodyn.Model, got {type(model).__name__}")
-    changes = {}
-    dropped = []
-    if drop_bodies_below is not None:
-        try:
-            limit = float(drop_bodies_below)
-        except (TypeError, ValueError):
-            raise ValueError(
-                f"drop_bodies_below must be a mass in kg or None, got {drop_bodies_below!r}"
-            ) from None
-        if not (np.isfinite(limit) and limit >= 0):
-            raise ValueError(f"drop_bodies_below must be a finite mass >= 0, got {limit!r}")
-        light = model.mass < limit
-        if light.any():
-            changes["mass"] = np.where(light, 0.0, model.mass)
-            changes["com"] = np.where(light[:, None], 0.0, model.com)
-            changes["inertia"] = np.where(light[:, None, None], 0.0, model.inertia)
-            names = [model.joint_names[j] for j in np.flatnonzero(light)]
-            dropped.append(f"bodies < {limit:g} kg ({', '.join(names)})")
-    for flag, name in (
-        (drop_friction, "drop_friction"),
-        (drop_rotor_inertia, "drop_rotor_inertia"),
-        (drop_stiffness, "drop_stiffness"),
-    ):
+    flags = {
+        "small_angle": small_angle,
+        "drop_friction": drop_friction,
+        "drop_rotor_inertia": drop_rotor_inertia,
+        "drop_stiffness": drop_stiffness,
+    }
+    for name, flag in flags.items():
         if not isinstance(flag, (bool, np.bool_)):
             raise ValueError(f"{name} must be True or False, got {flag!r}")
+    if small_angle:
+        raise ValueError(
+            "small_angle=True does not apply to a numeric Model (it has no sin q to "
+            "replace); use robodyn.small_angle(model, q_ref), the linearised provider, or "
+            "robodyn.symbolic.simplify(result, small_angle=True)"
+        )
+    changes, dropped = _drop_bodies(model, drop_bodies_below, drop_inertia_below)
     if drop_friction or drop_rotor_inertia or drop_stiffness:
-        acts = []
-        for a in model.actuators:
-            acts.append(
-                Actuator(
-                    gear_ratio=a.gear_ratio,
-                    rotor_inertia=0.0 if drop_rotor_inertia else a.rotor_inertia,
-                    viscous=0.0 if drop_friction else a.viscous,
-                    coulomb_pos=0.0 if drop_friction else a.coulomb_pos,
-                    coulomb_neg=0.0 if drop_friction else a.coulomb_neg,
-                    stiffness=0.0 if drop_stiffness else a.stiffness,
-                    rest=a.rest,
-                )
-            )
-        changes["actuators"] = acts
+        changes["actuators"] = [
+            _stripped(a, drop_friction, drop_rotor_inertia, drop_stiffness)
+            for a in model.actuators
+        ]
         dropped += [
             s
             for f, s in (
@@ -116,6 +108,56 @@ def simplified(
     if not dropped:
         return model.replace()
     return model.replace(name=f"{model.name} (without {'; '.join(dropped)})", **changes)
+
+
+def _threshold(value, name: str, unit: str) -> float | None:
+    """A finite threshold >= 0 (``unit``) or None; ValueError naming ``name`` otherwise."""
+    if value is None:
+        return None
+    try:
+        limit = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a {unit} value or None, got {value!r}") from None
+    if not (np.isfinite(limit) and limit >= 0):
+        raise ValueError(f"{name} must be a finite {unit} value >= 0, got {limit!r}")
+    return limit
+
+
+def _drop_bodies(model: Model, mass_below, inertia_below) -> tuple[dict, list]:
+    """Model.replace changes and notes for the body options (light bodies, small inertias)."""
+    mass_limit = _threshold(mass_below, "drop_bodies_below", "mass (kg)")
+    inertia_limit = _threshold(inertia_below, "drop_inertia_below", "inertia (kg·m²)")
+    changes, dropped = {}, []
+    mass, com, inertia = model.mass, model.com, model.inertia
+    if mass_limit is not None:
+        light = mass < mass_limit
+        if light.any():
+            mass = np.where(light, 0.0, mass)
+            com = np.where(light[:, None], 0.0, com)
+            inertia = np.where(light[:, None, None], 0.0, inertia)
+            changes.update(mass=mass, com=com, inertia=inertia)
+            names = [model.joint_names[j] for j in np.flatnonzero(light)]
+            dropped.append(f"bodies < {mass_limit:g} kg ({', '.join(names)})")
+    if inertia_limit is not None:
+        held = np.abs(inertia).max(axis=(1, 2)) > 0  # not already dropped with its mass
+        small = held & (np.linalg.eigvalsh(inertia).max(axis=1) < inertia_limit)
+        if small.any():
+            changes["inertia"] = np.where(small[:, None, None], 0.0, inertia)
+            names = [model.joint_names[j] for j in np.flatnonzero(small)]
+            dropped.append(f"inertias < {inertia_limit:g} kg m² ({', '.join(names)})")
+    return changes, dropped
+
+
+def _stripped(actuator, friction: bool, rotor_inertia: bool, stiffness: bool):
+    """``actuator`` with the chosen terms set to zero (``dataclasses.replace``)."""
+    zero = {}
+    if friction:
+        zero.update(viscous=0.0, coulomb_pos=0.0, coulomb_neg=0.0)
+    if rotor_inertia:
+        zero["rotor_inertia"] = 0.0
+    if stiffness:
+        zero["stiffness"] = 0.0
+    return replace(actuator, **zero)
 
 
 class SmallAngleModel:
@@ -164,13 +206,10 @@ class SmallAngleModel:
         self.q_ref = q0
         self.actuators = bool(actuators)
         self.mass_matrix_ref = mass_matrix(model, q0, actuators=self.actuators)
-        self.gravity_ref = gravity_torque(model, q0, actuators=False)
+        self.gravity_ref = gravity_torque(model, q0)
         plus = q0 + step * np.eye(n)
         minus = q0 - step * np.eye(n)
-        k = (
-            gravity_torque(model, plus, actuators=False)
-            - gravity_torque(model, minus, actuators=False)
-        ).T
+        k = (gravity_torque(model, plus) - gravity_torque(model, minus)).T
         self.gravity_stiffness = 0.5 * (k + k.T) / (2 * step)
         self.potential_ref = float(potential_energy(model, q0, actuators=False))
 
@@ -197,7 +236,7 @@ class SmallAngleModel:
         qd = self._q(qd, "qd")
         g = self.gravity_ref + (q - self.q_ref) @ self.gravity_stiffness.T
         if self.actuators:
-            g = g + passive_torque(self.model, q, qd, self.v_eps)
+            g = g + passive_torque(self.model, q, qd, v_eps=self.v_eps)
         return g
 
     def mass_matrix(self, q) -> np.ndarray:
@@ -278,19 +317,21 @@ def joint_ranges(model: Model, ranges=None) -> tuple[np.ndarray, np.ndarray, np.
 class DynamicsError:
     """Largest errors of an approximate model against the exact one on random states.
 
-    ``mass_matrix``: max over states and entries of ``|B̂ − B|`` (kg·m², kg);
-    ``gravity_torque``: of ``|Ĝ − G|`` (N·m, N); ``velocity_terms``: of the velocity
-    terms ``n(q, q̇) − G(q)`` (Coriolis, centrifugal, friction) at joint speeds drawn in
-    ``±speed``; the ``*_relative`` fields divide by the largest exact magnitude of the
-    same quantity over the states. ``count`` states.
+    Every field is named ``<quantity>_error`` (no field is named like a provider
+    method such as ``mass_matrix``; docs/conventions.md, "Results"):
+    ``mass_matrix_error``: max over states and entries of ``|B̂ − B|`` (kg·m², kg);
+    ``gravity_error``: of ``|Ĝ − G|`` (N·m, N); ``velocity_terms_error``: of the
+    velocity terms ``n(q, q̇) − G(q)`` (Coriolis, centrifugal, friction) at joint speeds
+    drawn in ``±speed``; the ``*_relative_error`` fields divide by the largest exact
+    magnitude of the same quantity over the states. ``count`` states.
     """
 
-    mass_matrix: float
-    gravity_torque: float
-    velocity_terms: float
-    mass_matrix_relative: float
-    gravity_torque_relative: float
-    velocity_terms_relative: float
+    mass_matrix_error: float
+    gravity_error: float
+    velocity_terms_error: float
+    mass_matrix_relative_error: float
+    gravity_relative_error: float
+    velocity_terms_relative_error: float
     count: int
 
 
@@ -300,8 +341,9 @@ def _scale(x):
 
 
 def dynamics_error(
-    approx,
     model: Model,
+    approx,
+    *,
     count: int = 1000,
     seed: int = 0,
     ranges=None,
@@ -309,6 +351,8 @@ def dynamics_error(
     speed: float = 1.0,
 ) -> DynamicsError:
     """Measure a simplified model, a table or any provider against the exact ``model``.
+
+    Exact first, then the approximation, as :func:`robodyn.symbolic.compare`.
 
     States: ``count`` configurations uniform in :func:`joint_ranges` (``ranges``
     overrides joints), velocities uniform in ``±speed`` (rad/s, m/s), from
@@ -339,11 +383,11 @@ def dynamics_error(
     eg = float(np.max(np.abs(gh - g)))
     ev = float(np.max(np.abs(vh - v)))
     return DynamicsError(
-        mass_matrix=eb,
-        gravity_torque=eg,
-        velocity_terms=ev,
-        mass_matrix_relative=eb / _scale(b),
-        gravity_torque_relative=eg / _scale(g),
-        velocity_terms_relative=ev / _scale(v),
+        mass_matrix_error=eb,
+        gravity_error=eg,
+        velocity_terms_error=ev,
+        mass_matrix_relative_error=eb / _scale(b),
+        gravity_relative_error=eg / _scale(g),
+        velocity_terms_relative_error=ev / _scale(v),
         count=int(count),
     )

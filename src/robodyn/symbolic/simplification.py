@@ -13,11 +13,16 @@ of :func:`simplify`, and :func:`compare` measures what each costs along a trajec
 - ``drop_bodies_below``: bodies lighter than this (kg) lose mass, CoM and inertia;
 - ``drop_inertia_below``: bodies whose largest principal moment about the CoM is below
   this (kg·m²) keep their mass as a point mass at the CoM;
-- ``drop_friction``: viscous and Coulomb friction removed.
+- ``drop_friction``: viscous and Coulomb friction removed;
+- ``drop_rotor_inertia``: the armature N² I_m removed;
+- ``drop_stiffness``: the joint springs removed.
 
-The body and friction options change the symbolic view and re-derive the model with the
+The body and actuator options change the symbolic view and re-derive the model with the
 same method; the result records what was dropped in ``view.notes`` and
-``options["simplified"]``. (``robodyn.simplify`` does the same numerically, on a Model.)
+``options["simplified"]``. ``robodyn.simplified`` takes the same options, with the same
+names, on a numeric Model (there ``small_angle=True`` is refused: its numeric
+counterpart is ``robodyn.small_angle``). Exact first: ``compare(exact, simplified,
+trajectory)``, as ``dynamics_error(model, approx)``.
 """
 
 from __future__ import annotations
@@ -52,8 +57,12 @@ def simplify(
     drop_bodies_below: float | None = None,
     drop_inertia_below: float | None = None,
     drop_friction: bool = False,
+    drop_rotor_inertia: bool = False,
+    drop_stiffness: bool = False,
 ):
     """A simplified copy of a :func:`lagrange` or :func:`newton_euler` result.
+
+    The options are ``robodyn.simplified``'s, with the same names.
 
     Args:
         result: the exact model.
@@ -63,6 +72,8 @@ def simplify(
         drop_inertia_below: inertia threshold (kg·m²); bodies whose largest principal
             moment about the CoM is smaller become point masses.
         drop_friction: remove viscous and Coulomb friction (with the actuators).
+        drop_rotor_inertia: remove the armature N² I_m (with the actuators).
+        drop_stiffness: remove the joint springs (with the actuators).
 
     Returns:
         A result of the same kind; ``options["simplified"]`` lists what was applied.
@@ -103,6 +114,13 @@ def simplify(
         zeros = tuple(sp.S.Zero for _ in range(view.n))
         changes.update(viscous=zeros, coulomb_pos=zeros, coulomb_neg=zeros)
         notes.append("friction dropped")
+    zeros = tuple(sp.S.Zero for _ in range(view.n))
+    if drop_rotor_inertia:
+        changes["armature"] = zeros
+        notes.append("rotor inertia dropped")
+    if drop_stiffness:
+        changes["stiffness"] = zeros
+        notes.append("springs dropped")
     if changes:
         view = view.substitute(note="; ".join(notes), **changes)
         if result.method == "lagrange":
