@@ -17,7 +17,9 @@ from .kinematics.jacobians import jacobian
 __all__ = ["static_torques"]
 
 
-def static_torques(model, q, wrench, frame, gravity=True, actuators=True) -> np.ndarray:
+def static_torques(
+    model, q, wrench, frame="tool", *, gravity=None, actuators: bool = True
+) -> np.ndarray:
     """Joint torques ``(..., n)`` that hold the robot still while it exerts ``wrench``.
 
     Args:
@@ -26,13 +28,18 @@ def static_torques(model, q, wrench, frame, gravity=True, actuators=True) -> np.
         wrench: ``(6,)`` or ``(..., 6)`` ``[force (N); moment (N·m)]`` that the frame
             exerts **on the environment**, in base-aligned axes at the frame origin.
             The environment pushes back with −wrench, so this equals
-            ``inverse_dynamics(q, 0, 0, f_ext={frame: -wrench})``.
+            ``inverse_dynamics(q, 0, 0, f_ext={frame: -wrench})`` with the same
+            ``gravity`` and ``actuators``.
         frame: the frame (name or index) where the wrench acts.
-        gravity: also carry the robot's weight, adding G(q).
-        actuators: with ``gravity``, include the joint springs as ``gravity_torque`` does.
+        gravity: ``None``: carry the robot's weight in ``model.gravity``, adding G(q);
+            a ``(3,)`` vector (m/s², base frame): in that gravity (``np.zeros(3)``: no
+            weight).
+        actuators: add the joint springs ``K (q − q_rest)`` (friction and rotor inertia
+            are zero at rest), as :func:`robodyn.inverse_dynamics` does.
 
     Returns:
-        ``τ = Jᵀ F (+ G(q))``, J the world-aligned geometric Jacobian of the frame.
+        ``τ = Jᵀ F + G(q) (+ K (q − q_rest))``, J the world-aligned geometric Jacobian
+        of the frame.
     """
     qs, lead = _validate.state(model, q, "q")
     w = np.asarray(wrench, dtype=np.float64)
@@ -42,7 +49,7 @@ def static_torques(model, q, wrench, frame, gravity=True, actuators=True) -> np.
         raise ValueError("wrench contains non-finite values (NaN or inf)")
     w = np.broadcast_to(w, (*lead, 6)).reshape(-1, 6)
     jac = jacobian(model, qs, frame, reference="world")
-    tau = np.einsum("sji,sj->si", jac, w)
-    if gravity:
-        tau += gravity_torque(model, qs, actuators=actuators)
+    tau = np.einsum("sji,sj->si", jac, w) + gravity_torque(model, qs, gravity=gravity)
+    if actuators:
+        tau += model.stiffness * (qs - model.rest)
     return tau.reshape((*lead, model.n))

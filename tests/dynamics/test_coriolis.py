@@ -221,8 +221,8 @@ def test_cartesian_2link_has_no_coriolis_terms(rng):
 
 
 def test_rotor_inertia_adds_nothing(rng):
-    """The actuators keyword: constant N² I_m does not change C (gyroscopic terms
-    neglected), with actuators on or off."""
+    """Constant N² I_m does not change C (gyroscopic terms neglected), so
+    coriolis_matrix has no actuators option."""
     model = random_model(rng, 5)
     # Both through Model.replace, so that both get the same (re-normalised) axes.
     base = model.replace(actuators=[robodyn.Actuator()] * model.n)
@@ -233,7 +233,9 @@ def test_rotor_inertia_adds_nothing(rng):
     qd = rng.normal(size=(BATCH, base.n))
     c = coriolis_matrix(base, q, qd)
     np.testing.assert_array_equal(coriolis_matrix(geared, q, qd), c)
-    np.testing.assert_array_equal(coriolis_matrix(geared, q, qd, actuators=False), c)
+    # Issue 11 item 9: the option used to be accepted and ignored; now it is refused.
+    with pytest.raises(TypeError, match="actuators"):
+        coriolis_matrix(geared, q, qd, actuators=False)
 
 
 # ---------------------------------------------------------------------------------------

@@ -389,12 +389,12 @@ CASES = dict(seed=st.integers(0, 2**32 - 1), n=st.integers(1, 12), tree=st.boole
 def test_mass_matrix_symmetric_positive_definite(seed, n, tree):
     _, model, q, _ = _random_case(seed, n, tree)
     for actuators in (False, True):
-        b = mass_matrix(model, q, actuators)
+        b = mass_matrix(model, q, actuators=actuators)
         np.testing.assert_array_equal(b, np.swapaxes(b, -1, -2))  # exactly symmetric
         assert np.all(np.linalg.eigvalsh(b) > 0)
         np.linalg.cholesky(b)
     np.testing.assert_allclose(
-        mass_matrix(model, q) - mass_matrix(model, q, False),
+        mass_matrix(model, q) - mass_matrix(model, q, actuators=False),
         np.broadcast_to(np.diag(model.armature), (4, n, n)),
         rtol=1e-12,
         atol=1e-12,
@@ -406,9 +406,11 @@ def test_mass_matrix_symmetric_positive_definite(seed, n, tree):
 def test_kinetic_energy_is_half_qd_b_qd(seed, n, tree):
     _, model, q, qd = _random_case(seed, n, tree)
     for actuators in (False, True):
-        b = mass_matrix(model, q, actuators)
+        b = mass_matrix(model, q, actuators=actuators)
         expected = 0.5 * np.einsum("si,sij,sj->s", qd, b, qd)
-        np.testing.assert_allclose(kinetic_energy(model, q, qd, actuators), expected, rtol=1e-11)
+        np.testing.assert_allclose(
+            kinetic_energy(model, q, qd, actuators=actuators), expected, rtol=1e-11
+        )
 
 
 @PROPERTY
@@ -419,7 +421,7 @@ def test_forward_dynamics_is_linear_in_tau_through_b_inverse(seed, n, tree):
     rng, model, q, qd = _random_case(seed, n, tree)
     tau1, tau2 = rng.uniform(-5.0, 5.0, size=(2, 4, n))
     for actuators in (False, True):
-        b = mass_matrix(model, q, actuators)
+        b = mass_matrix(model, q, actuators=actuators)
         diff = forward_dynamics(model, q, qd, tau1, actuators=actuators) - forward_dynamics(
             model, q, qd, tau2, actuators=actuators
         )
@@ -438,13 +440,13 @@ def test_gravity_torque_is_potential_gradient(seed, n, tree):
     for actuators in (False, True):
         torque = np.einsum(
             "sij,sj->si",
-            mass_matrix(model, q, actuators),
+            mass_matrix(model, q, actuators=actuators),
             forward_dynamics(model, q, zero, zero, actuators=actuators),
         )
         h = 1e-6
         steps = h * np.eye(n)
-        up = potential_energy(model, q[:, None, :] + steps, actuators)  # (4, n)
-        down = potential_energy(model, q[:, None, :] - steps, actuators)
+        up = potential_energy(model, q[:, None, :] + steps, actuators=actuators)  # (4, n)
+        down = potential_energy(model, q[:, None, :] - steps, actuators=actuators)
         np.testing.assert_allclose(torque, -(up - down) / (2 * h), rtol=0, atol=1e-6)
 
 

@@ -56,7 +56,7 @@ def test_inverse_dynamics_is_b_qdd_plus_nonlinear_effects(seed, n, tree):
     q, qd, qdd = rng.normal(size=(3, n))
     b = robodyn.mass_matrix(model, q)
     c = robodyn.coriolis_matrix(model, q, qd)
-    g = robodyn.gravity_torque(model, q, actuators=False)
+    g = robodyn.gravity_torque(model, q)
     friction = robodyn.nonlinear_effects(model, q, qd) - robodyn.nonlinear_effects(
         model, q, qd, actuators=False
     )

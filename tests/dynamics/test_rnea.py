@@ -87,7 +87,8 @@ def test_external_wrenches_and_joint_reactions_equal_pinocchio(robot, rng):
     q, qd, qdd = _random_states(model, 16, rng)
     fext = rng.normal(size=(16, model.n, 6))
     tau = robodyn.inverse_dynamics(model, q, qd, qdd, f_ext=fext, actuators=False)
-    reactions = robodyn.joint_reactions(model, q, qd, qdd, f_ext=fext)
+    reactions = robodyn.joint_reactions(model, q, qd, qdd, f_ext=fext, reference="local")
+    spatial = robodyn.joint_reactions(model, q, qd, qdd, f_ext=fext, reference="spatial")
     data = pm.createData()
     for s in range(16):
         forces = [pin.Force.Zero() for _ in range(pm.njoints)]
@@ -95,8 +96,11 @@ def test_external_wrenches_and_joint_reactions_equal_pinocchio(robot, rng):
             forces[j] = pin.Force(fext[s, i, :3], fext[s, i, 3:])
         ref = pin.rnea(pm, data, pin_q(q[s]), pin_v(qd[s]), pin_v(qdd[s]), forces)
         np.testing.assert_allclose(tau[s], ref[cols], rtol=1e-10, atol=1e-10)
+        pin.forwardKinematics(pm, data, pin_q(q[s]))  # data.oMi; data.f is kept
         for i, j in enumerate(ids):
             np.testing.assert_allclose(reactions[s, i], data.f[j].vector, rtol=1e-10, atol=1e-10)
+            world = data.oMi[j].act(data.f[j]).vector  # base axes, about the base origin
+            np.testing.assert_allclose(spatial[s, i], world, rtol=1e-10, atol=1e-10)
 
 
 def test_end_effector_wrench_is_minus_jacobian_transpose(robot, rng):
@@ -113,8 +117,8 @@ def test_end_effector_wrench_is_minus_jacobian_transpose(robot, rng):
 def test_world_reactions_are_rotated_local_reactions(robot, rng):
     _, model, *_ = robot
     q, qd, qdd = _random_states(model, 8, rng)
-    local = robodyn.joint_reactions(model, q, qd, qdd)
-    world = robodyn.joint_reactions(model, q, qd, qdd, reference="world")
+    local = robodyn.joint_reactions(model, q, qd, qdd, reference="local")
+    world = robodyn.joint_reactions(model, q, qd, qdd)  # "world" is the default
     rot = robodyn.forward_kinematics(model, q)[..., :3, :3]
     np.testing.assert_allclose(
         world[..., :3], np.einsum("sjab,sjb->sja", rot, local[..., :3]), atol=1e-12
@@ -231,9 +235,22 @@ def test_actuator_terms(rng):
     expect = rigid + 900 * 2e-4 * qdd + 0.3 * qd + coulomb + 12.0 * (q - 0.2)
     np.testing.assert_allclose(full, expect, rtol=0, atol=1e-12)
     np.testing.assert_allclose(robodyn.motor_torques(model, full), full / -30.0, rtol=1e-15)
+    # G(q) is gravity alone (issue 12): the spring is K (q − q_rest), its own term, and
+    # the torque that holds q still is G + K (q − q_rest).
+    zeros = np.zeros_like(q)
     np.testing.assert_allclose(
         robodyn.gravity_torque(model, q),
-        robodyn.gravity_torque(model, q, actuators=False) + 12.0 * (q - 0.2),
+        robodyn.inverse_dynamics(model, q, zeros, zeros, actuators=False),
+        atol=1e-12,
+    )
+    np.testing.assert_allclose(
+        robodyn.inverse_dynamics(model, q, zeros, zeros),
+        robodyn.gravity_torque(model, q) + 12.0 * (q - 0.2),
+        atol=1e-12,
+    )
+    np.testing.assert_allclose(
+        robodyn.static_torques(model, q, np.zeros(6), "tool"),
+        robodyn.gravity_torque(model, q) + 12.0 * (q - 0.2),
         atol=1e-12,
     )
 
@@ -251,8 +268,29 @@ def test_static_torques_equal_inverse_dynamics_at_rest(rng):
     np.testing.assert_allclose(st_tau, id_tau, rtol=0, atol=1e-11)
     jt_f = np.einsum("sji,sj->si", robodyn.jacobian(model, q, "tool"), wrench)
     np.testing.assert_allclose(
-        robodyn.static_torques(model, q, wrench, "tool", gravity=False), jt_f, atol=1e-12
+        robodyn.static_torques(model, q, wrench, "tool", gravity=np.zeros(3)), jt_f, atol=1e-12
     )
+
+
+def test_static_torques_gravity_is_a_vector_like_everywhere(rng):
+    """Issue 11 item 9: gravity=[0, 0, 0] used to add the model's gravity (a bool there)."""
+    model = random_model(rng, 5)
+    q = rng.normal(size=5)
+    wrench = rng.normal(size=6)
+    jt_f = robodyn.jacobian(model, q, "tool").T @ wrench
+    for zero in ([0, 0, 0], np.zeros(3)):
+        np.testing.assert_allclose(
+            robodyn.static_torques(model, q, wrench, "tool", gravity=zero), jt_f, atol=1e-12
+        )
+    moon = [0.0, 0.0, -1.62]
+    np.testing.assert_allclose(
+        robodyn.static_torques(model, q, wrench, "tool", gravity=moon),
+        jt_f + robodyn.gravity_torque(model, q, gravity=moon),
+        atol=1e-12,
+    )
+    for bad in (True, False, 9.81, "down", [0, 0]):
+        with pytest.raises(ValueError, match="gravity must be None"):
+            robodyn.static_torques(model, q, wrench, "tool", gravity=bad)
 
 
 def test_planar_2r_statics_lecture():
@@ -260,7 +298,7 @@ def test_planar_2r_statics_lecture():
     model = robodyn.models.load("planar_2r", l1=1.0, l2=0.5)
     t1, t2 = 0.4, -1.1
     fx, fy = 3.0, -2.0
-    tau = robodyn.static_torques(model, [t1, t2], [fx, fy, 0, 0, 0, 0], "tool", gravity=False)
+    tau = robodyn.static_torques(model, [t1, t2], [fx, fy, 0, 0, 0, 0], gravity=[0, 0, 0])
     j = np.array(
         [
             [-np.sin(t1) - 0.5 * np.sin(t1 + t2), -0.5 * np.sin(t1 + t2)],
@@ -364,7 +402,7 @@ def test_errors_name_the_argument(rng):
         robodyn.inverse_dynamics(model, z, z, z, f_ext={"hand": np.zeros(6)})
     with pytest.raises(ValueError, match=r"gravity must have shape \(3,\)"):
         robodyn.inverse_dynamics(model, z, z, z, gravity=[0, -9.81])
-    with pytest.raises(ValueError, match="reference must be 'local' or 'world'"):
+    with pytest.raises(ValueError, match="reference must be one of"):
         robodyn.joint_reactions(model, z, z, z, reference="base")
     with pytest.raises(ValueError, match=r"wrench must have shape \(6,\)"):
         robodyn.static_torques(model, z, np.zeros(3), "tool")
@@ -375,15 +413,13 @@ def test_gravity_argument_overrides_the_model(rng):
     q = rng.normal(size=5)
     z = np.zeros(5)
     flipped = robodyn.inverse_dynamics(model, q, z, z, gravity=-model.gravity, actuators=False)
-    np.testing.assert_allclose(
-        flipped, -robodyn.gravity_torque(model, q, actuators=False), atol=1e-12
-    )
+    np.testing.assert_allclose(flipped, -robodyn.gravity_torque(model, q), atol=1e-12)
 
 
 def test_gravity_torque_equals_pinocchio(robot, rng):
     pin, model, pm, _, cols, pin_q, _ = robot
     q, _, _ = _random_states(model, 16, rng)
-    g = robodyn.gravity_torque(model, q, actuators=False)
+    g = robodyn.gravity_torque(model, q)
     data = pm.createData()
     for s in range(16):
         ref = pin.computeGeneralizedGravity(pm, data, pin_q(q[s]))[cols]

@@ -72,7 +72,7 @@ def test_lagrange_code_computes_tau_b_and_g(target):
     )
     np.testing.assert_allclose(code.compile("B")(q), robodyn.mass_matrix(model, q), atol=1e-12)
     np.testing.assert_allclose(
-        code.compile("G")(q), robodyn.gravity_torque(model, q, actuators=False), atol=1e-12
+        code.compile("G")(q), robodyn.gravity_torque(model, q), atol=1e-12
     )
     assert code.compile("B")(q[0]).shape == (4, 4)
 

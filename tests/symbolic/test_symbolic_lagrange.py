@@ -118,7 +118,7 @@ def test_b_c_g_energies_and_jacobians_match_the_numeric_oracles(name, rng):
         np.testing.assert_allclose(fb(*x), robodyn.mass_matrix(model, q[s]), atol=1e-12)
         np.testing.assert_allclose(fc(*x), robodyn.coriolis_matrix(model, q[s], qd[s]), atol=1e-11)
         np.testing.assert_allclose(
-            np.ravel(fg(*x)), robodyn.gravity_torque(model, q[s], actuators=False), atol=1e-11
+            np.ravel(fg(*x)), robodyn.gravity_torque(model, q[s]), atol=1e-11
         )
         np.testing.assert_allclose(ft(*x), robodyn.kinetic_energy(model, q[s], qd[s]), atol=1e-12)
         np.testing.assert_allclose(fu(*x), robodyn.potential_energy(model, q[s]), atol=1e-11)

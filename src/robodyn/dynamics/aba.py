@@ -375,7 +375,7 @@ def _forward_dynamics_one(pk, q, qd, tau, g, with_actuators):
 
 
 def forward_dynamics(
-    model, q, qd, tau, f_ext=None, actuators: bool = True, gravity=None
+    model, q, qd, tau, *, f_ext=None, gravity=None, actuators: bool = True
 ) -> np.ndarray:
     """Joint accelerations from torques, the direct dynamic model, by the ABA.
 

@@ -340,7 +340,7 @@ def _coriolis_batch(pk, q, qd, out, nchunks):
             _coriolis_sample(pk, q[s], qd[s], out[s], t, rl, pl, w)
 
 
-def coriolis_matrix(model, q, qd, actuators: bool = True) -> np.ndarray:
+def coriolis_matrix(model, q, qd) -> np.ndarray:
     """The Christoffel-symbol Coriolis matrix ``C(q, q̇)`` ``(..., n, n)``.
 
     ``C_kj = Σ_i c_ijk q̇_i`` with ``c_ijk = ½ (∂B_kj/∂q_i + ∂B_ki/∂q_j − ∂B_ij/∂q_k)``
@@ -349,13 +349,14 @@ def coriolis_matrix(model, q, qd, actuators: bool = True) -> np.ndarray:
     ``Ḃ − 2C`` is skew-symmetric. Row k is joint k's torque (N·m) or force (N); column
     j multiplies q̇_j. Entries coupling joints on different branches of a tree are 0.
 
+    There is no ``actuators=`` option: the reflected rotor inertia N² I_m is constant,
+    so it adds nothing to C; the rotors' gyroscopic coupling is neglected (as in the
+    lectures). C is the same with and without actuators.
+
     Args:
         model: the robot.
         q: joint positions ``(n,)`` or a batch ``(..., n)`` (rad, m).
         qd: joint velocities, the same shape as ``q`` (rad/s, m/s).
-        actuators: accepted for uniformity with the other dynamics functions. The
-            reflected rotor inertia N² I_m is constant, so it adds nothing to C either
-            way; the gyroscopic coupling of the rotors is neglected (as in the lectures).
 
     Returns:
         ``(..., n, n)`` in N·m·s/rad (N·s/m for prismatic rows/columns), the leading
@@ -367,7 +368,6 @@ def coriolis_matrix(model, q, qd, actuators: bool = True) -> np.ndarray:
     the module docstring for the derivation and why it is the Christoffel C. Spatial
     conventions: ``docs/conventions.md``.
     """
-    del actuators  # no effect: see the docstring
     (qs, qds), lead = _validate.states(model, (q, "q"), (qd, "qd"))
     n = model.n
     out = np.empty((qs.shape[0], n, n))

@@ -213,7 +213,7 @@ def _mass_matrix_one(pk, q, with_armature):
     return out, True
 
 
-def mass_matrix(model, q, actuators: bool = True) -> np.ndarray:
+def mass_matrix(model, q, *, actuators: bool = True) -> np.ndarray:
     """The joint-space inertia matrix B(q), by the composite rigid body algorithm.
 
     Args:

@@ -5,7 +5,8 @@ CoM, ``ω_i`` its angular velocity, ``I_ci`` its inertia about the CoM), plus th
 rotors' ``½ N² I_m q̇²`` with the actuators; it equals ``½ q̇ᵀ B(q) q̇``
 (:func:`robodyn.dynamics.crba.mass_matrix`). Potential: ``U = −Σ_i m_i g · c_i`` (CoM
 positions ``c_i`` in the base frame, zero at the base origin), plus the joint springs'
-``½ K (q − q_rest)²`` with the actuators, so that ``G(q) = ∂U/∂q``.
+``½ K (q − q_rest)²`` with the actuators, so that ``∂U/∂q = G(q)`` (plus
+``K (q − q_rest)`` with the actuators).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from .._batch import batch_kernel
 from .._layout import AXIS, COM, INERTIA, KIND, MASS, PARENT
 from ..kinematics._kernels import body_poses
 from ._actuators import REST, STIFFNESS, armature
+from .rnea import gravity_vector
 
 
 @batch_kernel
@@ -121,8 +123,11 @@ def _potential_batch(pk, q, gravity, with_actuators, out, nchunks):
             out[s] = e
 
 
-def kinetic_energy(model, q, qd, actuators: bool = True) -> np.ndarray:
+def kinetic_energy(model, q, qd, *, actuators: bool = True) -> np.ndarray:
     """Kinetic energy ``T = ½ q̇ᵀ B(q) q̇`` (J), computed body by body.
+
+    There is no ``gravity=`` option: T does not depend on gravity (see
+    :func:`potential_energy` for the energy that does).
 
     Args:
         model: the robot.
@@ -139,15 +144,17 @@ def kinetic_energy(model, q, qd, actuators: bool = True) -> np.ndarray:
     return out.reshape(lead)
 
 
-def potential_energy(model, q, actuators: bool = True) -> np.ndarray:
-    """Potential energy ``U = −Σ m_i g · c_i`` (J) in ``model.gravity``.
+def potential_energy(model, q, *, gravity=None, actuators: bool = True) -> np.ndarray:
+    """Potential energy ``U = −Σ m_i g · c_i`` (J) in the gravity g (default ``model.gravity``).
 
     ``c_i`` is body i's CoM in the base frame, so U is zero for masses at the base
-    origin's height; ``∂U/∂q`` is the gravity torque G(q) (plus the springs' torques).
+    origin's height; ``∂U/∂q`` is the gravity torque G(q) (plus the springs' torques
+    with ``actuators``).
 
     Args:
         model: the robot.
         q: joint positions ``(n,)`` or a batch ``(..., n)`` (rad, m).
+        gravity: ``(3,)`` gravity in the base frame (m/s²); ``None``: ``model.gravity``.
         actuators: add each joint spring's ``½ K (q − q_rest)²`` (``model.stiffness``,
             ``model.rest``).
 
@@ -155,6 +162,7 @@ def potential_energy(model, q, actuators: bool = True) -> np.ndarray:
         ``(...)``: one energy per state (a 0-d array for one state).
     """
     qs, lead = _validate.state(model, q, "q")
+    g = gravity_vector(model, gravity)
     out = np.empty(qs.shape[0])
-    _potential_batch(qs.shape[0], model.packed, qs, model.gravity, bool(actuators), out)
+    _potential_batch(qs.shape[0], model.packed, qs, g, bool(actuators), out)
     return out.reshape(lead)

@@ -13,7 +13,7 @@ from ..model import Model
 __all__ = ["coulomb_torque", "passive_torque"]
 
 
-def coulomb_torque(model: Model, qd, v_eps: float | None = None) -> np.ndarray:
+def coulomb_torque(model: Model, qd, *, v_eps: float | None = None) -> np.ndarray:
     """Coulomb (dry) friction torque ``(..., n)`` of the model's actuators at velocities qd.
 
     ``v_eps=None`` (or 0): the exact law of the dynamics functions, ``+F_s+`` for
@@ -34,7 +34,7 @@ def coulomb_torque(model: Model, qd, v_eps: float | None = None) -> np.ndarray:
     return np.where(s > 0, model.coulomb_pos * s, model.coulomb_neg * s)
 
 
-def passive_torque(model: Model, q, qd, v_eps: float | None = None) -> np.ndarray:
+def passive_torque(model: Model, q, qd, *, v_eps: float | None = None) -> np.ndarray:
     """Actuator torque ``(..., n)`` that opposes motion: viscous, Coulomb and spring.
 
     ``F_v q̇ + F_s(q̇) + K (q − q_rest)`` with the Coulomb term of :func:`coulomb_torque`

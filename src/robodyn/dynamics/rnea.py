@@ -133,11 +133,32 @@ _NO_FEXT = np.zeros((1, 1, 6))
 _NO_WRENCHES = np.zeros((1, 1, 6))
 
 
+REFERENCES = ("world", "local", "spatial")
+
+
 def gravity_vector(model, gravity) -> np.ndarray:
-    """The gravity (3,) to use: the model's, or a given (3,) vector (m/s², base frame)."""
+    """The gravity (3,) to use: the model's for ``None``, else a finite (3,) vector (m/s²,
+    base frame); anything else (a bool, a scalar, a wrong shape) is a ``ValueError``.
+    """
     if gravity is None:
         return model.gravity
-    return _validate.point(gravity, "gravity")
+    if isinstance(gravity, (bool, np.bool_, str)):
+        raise ValueError(
+            f"gravity must be None (the model's) or a finite (3,) vector, got {gravity!r}"
+        )
+    try:
+        return _validate.point(gravity, "gravity")
+    except (TypeError, ValueError) as exc:
+        raise ValueError(
+            f"gravity must be None (the model's) or a finite (3,) vector (m/s², base frame): {exc}"
+        ) from None
+
+
+def check_reference(reference) -> str:
+    """``reference`` if it is one of :data:`REFERENCES`, else a ``ValueError``."""
+    if not isinstance(reference, str) or reference not in REFERENCES:
+        raise ValueError(f"reference must be one of {REFERENCES}, got {reference!r}")
+    return reference
 
 
 def body_wrenches(model, f_ext, q, lead) -> np.ndarray | None:
@@ -238,7 +259,9 @@ def _rnea_one(pk, q, qd, qdd, g, use_act):
     return tau, True
 
 
-def inverse_dynamics(model, q, qd, qdd, f_ext=None, gravity=None, actuators=True) -> np.ndarray:
+def inverse_dynamics(
+    model, q, qd, qdd, *, f_ext=None, gravity=None, actuators: bool = True
+) -> np.ndarray:
     """Joint torques Γ ``(..., n)`` (N·m, N) that produce the motion (q, q̇, q̈).
 
     Args:
@@ -266,45 +289,47 @@ def inverse_dynamics(model, q, qd, qdd, f_ext=None, gravity=None, actuators=True
     return tau.reshape((*lead, model.n))
 
 
-def joint_reactions(model, q, qd, qdd, f_ext=None, gravity=None, reference="local"):
+def joint_reactions(model, q, qd, qdd, *, f_ext=None, gravity=None, reference="world"):
     """Wrenches ``(..., n, 6)`` ``[force; moment]`` each joint transmits from parent to child.
 
-    The Newton-Euler internal force f_{i-1,i} and moment N_{i-1,i} (the moment about
-    the joint frame origin), rigid-body only (the actuator's friction acts inside the
-    joint). ``reference="local"``: in the joint's own frame (Pinocchio's ``data.f``);
-    ``"world"``: in base-aligned axes, still about the joint origin.
+    The Newton-Euler internal force f_{i-1,i} and moment N_{i-1,i}, rigid-body only
+    (the actuator's friction acts inside the joint). ``reference`` has the Jacobians'
+    vocabulary and default (docs/conventions.md): ``"world"``: base-aligned axes, moment
+    about the joint origin; ``"local"``: the joint's own frame, moment about its origin
+    (Pinocchio's ``data.f``); ``"spatial"``: base-aligned axes, moment about the base
+    origin (the spatial force, Pinocchio's ``data.of``).
     """
-    if reference not in ("local", "world"):
-        raise ValueError(f"reference must be 'local' or 'world', got {reference!r}")
+    check_reference(reference)
     _, wrenches, lead = _run(model, q, qd, qdd, f_ext, gravity, False, True)
-    if reference == "world":
+    if reference != "local":
         from ..kinematics.forward import forward_kinematics
 
         qs, _ = _validate.state(model, q, "q")
-        rot = forward_kinematics(model, qs)[:, :, :3, :3]
-        wrenches = np.concatenate(
-            [
-                np.einsum("sjab,sjb->sja", rot, wrenches[..., :3]),
-                np.einsum("sjab,sjb->sja", rot, wrenches[..., 3:]),
-            ],
-            axis=-1,
-        )
+        poses = forward_kinematics(model, qs)
+        rot = poses[:, :, :3, :3]
+        force = np.einsum("sjab,sjb->sja", rot, wrenches[..., :3])
+        moment = np.einsum("sjab,sjb->sja", rot, wrenches[..., 3:])
+        if reference == "spatial":
+            moment = moment + np.cross(poses[:, :, :3, 3], force)
+        wrenches = np.concatenate([force, moment], axis=-1)
     return wrenches.reshape((*lead, model.n, 6))
 
 
-def gravity_torque(model, q, gravity=None, actuators=True) -> np.ndarray:
-    """G(q) ``(..., n)``: the torques that hold the robot still at q.
+def gravity_torque(model, q, *, gravity=None) -> np.ndarray:
+    """G(q) ``(..., n)``: the lectures' gravity vector, gravity alone (N·m, N).
 
-    With ``actuators=True`` the joint springs K (q − q_rest) are included (friction is
-    zero at rest); ``actuators=False`` gives the lectures' gravity vector alone.
+    The joint springs K (q − q_rest) are not part of G: the torque that holds the robot
+    still is ``G(q) + K (q − q_rest)`` (:func:`inverse_dynamics` at q̇ = q̈ = 0).
+    Friction, rotor inertia and springs do not depend on gravity, so there is no
+    ``actuators=`` option.
     """
     qs, lead = _validate.state(model, q, "q")
     zeros = np.zeros_like(qs)
-    tau, _, _ = _run(model, qs, zeros, zeros, None, gravity, actuators, False)
+    tau, _, _ = _run(model, qs, zeros, zeros, None, gravity, False, False)
     return tau.reshape((*lead, model.n))
 
 
-def nonlinear_effects(model, q, qd, gravity=None, actuators=True) -> np.ndarray:
+def nonlinear_effects(model, q, qd, *, gravity=None, actuators: bool = True) -> np.ndarray:
     """C(q, q̇) q̇ + G(q) ``(..., n)`` (plus friction and springs with ``actuators``)."""
     (qs, qds), lead = _validate.states(model, (q, "q"), (qd, "qd"))
     tau, _, _ = _run(model, qs, qds, np.zeros_like(qs), None, gravity, actuators, False)

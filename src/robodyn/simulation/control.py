@@ -112,7 +112,7 @@ class ModelDynamics:
         """B(q) q̈ + C(q, q̇) q̇ + G(q) (+ actuator terms), ``(..., n)``."""
         tau = inverse_dynamics(self._rnea_model, q, qd, qdd, actuators=self.actuators)
         if self._regularise:
-            tau = tau + coulomb_torque(self.model, qd, self.v_eps)
+            tau = tau + coulomb_torque(self.model, qd, v_eps=self.v_eps)
         return tau
 
     def nonlinear_effects(self, q, qd) -> np.ndarray:
