@@ -201,7 +201,7 @@ def test_with_parameters_rejects_bad_input():
     with pytest.raises(ValueError, match="body 2 .* massless"):
         with_parameters(model, bad)
     bad = pi.copy()
-    bad[19] = -1.0  # I2zz < 0: not a physical inertia
+    bad[19] = -1.0  # ZZ2 < 0: not a physical inertia
     with pytest.raises(ModelError, match="joint2"):
         with_parameters(model, bad)
     bad = pi.copy()
@@ -213,9 +213,9 @@ def test_with_parameters_rejects_bad_input():
 def test_parameter_names():
     names = parameter_names(models.load("puma560"))
     assert len(names) == 84 and len(set(names)) == 84
-    first = ("m1", "m1cx", "m1cy", "m1cz", "I1xx", "I1xy", "I1yy", "I1xz", "I1yz", "I1zz")
+    first = ("m1", "MX1", "MY1", "MZ1", "XX1", "XY1", "YY1", "XZ1", "YZ1", "ZZ1")
     assert names[:10] == first
-    assert names[20 + 3] == "m3cz" and names[60:64] == ("Ia1", "Fv1", "Fs1+", "Fs1-")
+    assert names[20 + 3] == "MZ3" and names[60:64] == ("Ia1", "Fv1", "Fsp1", "Fsn1")
     assert len(parameter_names(models.load("puma560"), actuators=False)) == 60
 
 
@@ -305,23 +305,23 @@ def test_base_parameters_of_the_2r_arm_closed_form():
     arm = models.load("planar_2r", l1=l1, l2=l2, lc1=lc1, lc2=lc2, m1=m1, m2=m2, I1=i1, I2=i2)
     arm = arm.replace(actuators=[Actuator(gear_ratio=10.0, rotor_inertia=1e-3)] * 2)
     base = base_parameters(arm)
-    assert base.names[:6] == ("m1cx", "m1cy", "I1zz", "m2cx", "m2cy", "I2zz")
+    assert base.names[:6] == ("MX1", "MY1", "ZZ1", "MX2", "MY2", "ZZ2")
     assert base.groupings[:6] == (
-        "m1cx + 0.5·m2",
-        "m1cy",
-        "I1zz + 0.25·m2 + Ia1",
-        "m2cx",
-        "m2cy",
-        "I2zz",
+        "MX1 + 0.5·m2",
+        "MY1",
+        "ZZ1 + 0.25·m2 + Ia1",
+        "MX2",
+        "MY2",
+        "ZZ2",
     )
     beta = dict(zip(base.names, base.from_standard(parameters(arm)), strict=True))
-    assert beta["I1zz"] == pytest.approx(i1 + m1 * lc1**2 + m2 * l1**2 + 0.1, rel=1e-12)
-    assert beta["m1cx"] == pytest.approx(m1 * lc1 + m2 * l1, rel=1e-12)
-    assert beta["I2zz"] == pytest.approx(i2 + m2 * lc2**2, rel=1e-12)
-    assert beta["m2cx"] == pytest.approx(m2 * lc2, rel=1e-12)
-    assert abs(beta["m1cy"]) < 1e-15 and abs(beta["m2cy"]) < 1e-15
+    assert beta["ZZ1"] == pytest.approx(i1 + m1 * lc1**2 + m2 * l1**2 + 0.1, rel=1e-12)
+    assert beta["MX1"] == pytest.approx(m1 * lc1 + m2 * l1, rel=1e-12)
+    assert beta["ZZ2"] == pytest.approx(i2 + m2 * lc2**2, rel=1e-12)
+    assert beta["MX2"] == pytest.approx(m2 * lc2, rel=1e-12)
+    assert abs(beta["MY1"]) < 1e-15 and abs(beta["MY2"]) < 1e-15
     assert beta["Ia2"] == pytest.approx(0.1, rel=1e-12)
-    assert "I2xx" in [base.standard_names[k] for k in base.unidentifiable]
+    assert "XX2" in [base.standard_names[k] for k in base.unidentifiable]
 
 
 def test_base_parameters_do_not_depend_on_the_values(rng):
@@ -334,8 +334,8 @@ def test_base_parameters_do_not_depend_on_the_values(rng):
     a, b = base_parameters(puma), base_parameters(other, seed=3)
     np.testing.assert_array_equal(a.independent, b.independent)
     np.testing.assert_allclose(a.regrouping, b.regrouping, rtol=1e-9, atol=1e-12)
-    assert a.groupings[0].startswith("I1zz + I2yy + 0.208966·m3")  # a2² + d3² (m²)
-    assert "I6zz" in a.names and "Ia1" not in a.names and "Ia2" not in a.names
+    assert a.groupings[0].startswith("ZZ1 + YY2 + 0.208966·m3")  # a2² + d3² (m²)
+    assert "ZZ6" in a.names and "Ia1" not in a.names and "Ia2" not in a.names
     assert "base parameters" in str(a)
 
 

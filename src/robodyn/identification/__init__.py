@@ -3,7 +3,8 @@
 The path of the data (DESIGN.md): measurements → identification → parameters.
 
 - :func:`regressor` Y ``(..., n, p)`` with Γ = Y π; :func:`parameters` π of a model and
-  :func:`with_parameters` back; :func:`parameter_names` ("m3", "m3cx", "I3xx", "Fv2" …).
+  :func:`with_parameters` back; :func:`parameter_names` ("m3", "MX3", "XX3", "Fv2" …:
+  SYMORO's standard-parameter names, docs/conventions.md).
   π stacks per body [m, m·c, I about the body-frame origin] (Pinocchio's order), then per
   actuator [armature N² I_m, F_v, F_s+, F_s−]; joint springs are known, not parameters.
 - :func:`base_parameters` → :class:`BaseParameters` (count, names, readable groupings,

@@ -15,10 +15,10 @@ robots", J. Robotic Systems 8(4) 1991, 485-506):
    ``qr(pivoting=True)``) with |R_kk| > tol · |R_00| (|R_00| is the largest column
    norm);
 3. the independent columns are chosen greedily in a fixed priority order (bodies from
-   the base outwards; within a body Izz, Ixx, Ixy, Ixz, Iyz, m·cx, m·cy before Iyy, m·cz,
-   m; actuator parameters last): a column is kept when its residual after projection
+   the base outwards; within a body ZZ, XX, XY, XZ, YZ, MX, MY before YY, MZ, m;
+   actuator parameters last): a column is kept when its residual after projection
    on the columns kept before it exceeds tol · |R_00|. This reproduces the groupings
-   of the closed-form rules (e.g. ``I1zz + Ia1 + l1²·m2``; ``I2xx − I2yy``) and must
+   of the closed-form rules (e.g. ``ZZ1 + Ia1 + l1²·m2``; ``XX2 − YY2``) and must
    give r columns, or the rank is ambiguous at this tolerance (an error);
 4. the other columns W_d = W_b K (least squares), so Y π = Y_b (π_b + K π_d): the base
    parameters are β = π_b + K π_d, the matrix B = [1 | K] (columns permuted back).
@@ -41,8 +41,8 @@ from .linear_model import parameter_count, parameter_names, regressor
 
 __all__ = ["BaseParameters", "base_parameters"]
 
-# Priority of the ten body parameters (π order m, mcx, mcy, mcz, Ixx, Ixy, Iyy, Ixz,
-# Iyz, Izz) when choosing the kept columns: Khalil's XXR = XX − YY, ZZR = ZZ + YY and
+# Priority of the ten body parameters (π order m, MX, MY, MZ, XX, XY, YY, XZ, YZ, ZZ)
+# when choosing the kept columns: Khalil's XXR = XX − YY, ZZR = ZZ + YY and
 # the elimination of MZ and M of a revolute link into its parent.
 _BODY_PRIORITY = (9, 4, 5, 7, 8, 1, 2, 6, 3, 0)
 
@@ -54,8 +54,8 @@ class BaseParameters:
     Attributes:
         count: r, the number of base parameters.
         names: (r,) the standard parameter each base parameter is built on (e.g.
-            ``"I2zz"``); ``groupings`` says what it stands for.
-        groupings: (r,) readable expressions, e.g. ``"I1zz + Ia1 + 0.25·m2"``: the
+            ``"ZZ2"``); ``groupings`` says what it stands for.
+        groupings: (r,) readable expressions, e.g. ``"ZZ1 + Ia1 + 0.25·m2"``: the
             coefficients are numbers with units (here m²), printed to 6 digits.
         independent: (r,) indices into π of the kept parameters (π_b).
         dependent: (p − r,) indices of the others (π_d), regrouped or without effect.

@@ -3,13 +3,17 @@
 The parameter vector π (``p`` entries) stacks, for bodies ``1..n`` (joint order), the ten
 standard inertial parameters of each body in its own body (joint) frame,
 
-    [m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz]
+    [m, MX, MY, MZ, XX, XY, YY, XZ, YZ, ZZ]   (named m1, MX1, …, ZZ1 for body 1)
 
-(Pinocchio's ``Inertia.toDynamicParameters`` order) with the inertia tensor **about the
-body-frame origin**, I_O = I_c + m (|c|² 1 − c cᵀ); then, with ``actuators=True``, four
-parameters per actuator (joint-side quantities, ``robodyn.Actuator``):
+(Pinocchio's ``Inertia.toDynamicParameters`` order; the names are SYMORO's standard
+parameters, Khalil & Dombre ch. 9): the first moments M· = m·c and the inertia tensor
+**about the body-frame origin**, I_O = I_c + m (|c|² 1 − c cᵀ), whose entries are
+XX … ZZ; the symbolic module's ``Ixx1_c`` … are about the CoM, a different quantity
+with a different name (docs/conventions.md, "Parameter names"). Then, with
+``actuators=True``, four parameters per actuator (joint-side quantities,
+``robodyn.Actuator``):
 
-    [Ia, Fv, Fs+, Fs−]
+    [Ia, Fv, Fsp, Fsn]
 
 the armature Ia = N² I_m (the rotor inertia the joint sees), viscous friction F_v and
 the Coulomb magnitudes F_s+ (for q̇ > 0) and F_s− (for q̇ < 0). Their regressor columns
@@ -39,6 +43,8 @@ subtree of i. Spatial vectors are [linear; angular] (docs/conventions.md).
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from numba import njit, prange
 
@@ -48,7 +54,7 @@ from .._layout import AXIS, KIND, PARENT
 from ..dynamics._motion import body_motion
 from ..dynamics.rnea import gravity_vector
 from ..inertia import parallel_axis
-from ..model import Actuator, Model
+from ..model import Model
 
 __all__ = [
     "ACTUATOR_PARAMETERS",
@@ -62,8 +68,8 @@ __all__ = [
 ]
 
 # Names of the ten body parameters and the four actuator parameters, in π order.
-BODY_PARAMETERS = ("m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
-ACTUATOR_PARAMETERS = ("Ia", "Fv", "Fs+", "Fs-")
+BODY_PARAMETERS = ("m", "MX", "MY", "MZ", "XX", "XY", "YY", "XZ", "YZ", "ZZ")
+ACTUATOR_PARAMETERS = ("Ia", "Fv", "Fsp", "Fsn")
 _NB = len(BODY_PARAMETERS)
 _NA = len(ACTUATOR_PARAMETERS)
 
@@ -207,21 +213,19 @@ def spring_torque(model: Model, q) -> np.ndarray:
 
 
 def parameter_names(model: Model, actuators: bool = True) -> tuple[str, ...]:
-    """Readable names of the entries of π, e.g. ``"m3"``, ``"m3cx"``, ``"I3xx"``, ``"Fv2"``.
+    """Names of the entries of π, e.g. ``"m3"``, ``"MX3"``, ``"XX3"``, ``"Fv2"``.
 
-    The number k is the 1-based joint (body) index: k refers to
-    ``model.joint_names[k - 1]``. Body parameters read ``m k``, ``m k c x`` (the first
-    moment m·cx), ``I k xx`` (about the body-frame origin); actuator parameters
-    ``Ia k`` (armature N² I_m), ``Fv k``, ``Fs k +``, ``Fs k −`` (written ``Fs3+``,
-    ``Fs3-``).
+    A name is the parameter (:data:`BODY_PARAMETERS`, :data:`ACTUATOR_PARAMETERS`)
+    followed by the 1-based joint (body) number k, which refers to
+    ``model.joint_names[k - 1]`` (docs/conventions.md, "Parameter names"): ``m k``
+    mass; ``MX k``, ``MY k``, ``MZ k`` the first moments m·c; ``XX k`` … ``ZZ k`` the
+    inertia about the body-frame origin (SYMORO's standard parameters); ``Ia k``
+    armature N² I_m, ``Fv k`` viscous, ``Fsp k`` / ``Fsn k`` the Coulomb magnitudes
+    for q̇ > 0 / q̇ < 0 (the symbolic module's names for the same quantities).
     """
-    names = []
-    for k in range(1, model.n + 1):
-        names += [f"m{k}", f"m{k}cx", f"m{k}cy", f"m{k}cz"]
-        names += [f"I{k}{ax}" for ax in ("xx", "xy", "yy", "xz", "yz", "zz")]
+    names = [f"{p}{k}" for k in range(1, model.n + 1) for p in BODY_PARAMETERS]
     if actuators:
-        for k in range(1, model.n + 1):
-            names += [f"Ia{k}", f"Fv{k}", f"Fs{k}+", f"Fs{k}-"]
+        names += [f"{p}{k}" for k in range(1, model.n + 1) for p in ACTUATOR_PARAMETERS]
     return tuple(names)
 
 
@@ -310,14 +314,12 @@ def with_parameters(model: Model, pi, actuators: bool = True) -> Model:
     if actuators:
         act = x[_NB * n :].reshape(n, _NA)
         changes["actuators"] = [
-            Actuator(
-                gear_ratio=float(model.gear_ratio[j]),
+            replace(
+                model.actuators[j],
                 rotor_inertia=float(act[j, 0] / model.gear_ratio[j] ** 2),
                 viscous=float(act[j, 1]),
                 coulomb_pos=float(act[j, 2]),
                 coulomb_neg=float(act[j, 3]),
-                stiffness=float(model.stiffness[j]),
-                rest=float(model.rest[j]),
             )
             for j in range(n)
         ]
