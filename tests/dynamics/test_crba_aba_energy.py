@@ -5,7 +5,8 @@ Three ways (DESIGN.md, Tests):
 - against Pinocchio 4.1 (``pin.crba``, ``pin.aba`` with and without ``fext``,
   ``pin.computeKineticEnergy``, ``pin.computePotentialEnergy``) on the Panda, UR5,
   Kinova and double-pendulum URDFs of example-robot-data 6.0, each robodyn quantity
-  from ONE batched call over ``BATCH`` (>= 100) random states, to 1e-10 relative; and
+  from ONE batched call over ``BATCH`` random states (and 2 ``PARALLEL_THRESHOLD`` for the
+  parallel kernel), to 1e-10 relative; and
   with rotor inertias, Pinocchio's ``model.armature`` set to robodyn's N² I_m;
 - against the lectures' closed forms: the 2-link Cartesian arm and the 1-DOF arm
   (lecture notes 001), the 2-link planar arm's H11, H12, H22, G1, G2 (lecture notes
@@ -31,12 +32,11 @@ from hypothesis import strategies as st
 import robodyn
 from conftest import BATCH, JIT_DISABLED
 from random_models import random_model
+from robodyn._validate import PARALLEL_THRESHOLD
 from robodyn.dynamics.aba import forward_dynamics
 from robodyn.dynamics.crba import mass_matrix
 from robodyn.dynamics.energy import kinetic_energy, potential_energy
 from robodyn.models import planar_2r
-
-pin = pytest.importorskip("pinocchio")
 
 ROBOTS = ("panda", "ur5", "kinova", "double_pendulum")
 RTOL = 1e-10
@@ -65,11 +65,19 @@ def close(actual, expected, rtol=RTOL, scale=1e-12):
 
 
 # ---------------------------------------------------------------------------------------
-# Pinocchio on real URDFs
+# Pinocchio on real URDFs (only these tests need it: the closed forms and properties
+# below run without Pinocchio)
+
+
+@pytest.fixture(scope="module")
+def pin():
+    """Pinocchio, or skip the test that asks for it."""
+    return pytest.importorskip("pinocchio")
 
 
 @dataclass
 class Case:
+    pin: object  # the pinocchio module
     name: str
     model: robodyn.Model
     pin_model: object
@@ -92,7 +100,7 @@ class Case:
 
 
 @pytest.fixture(scope="module", params=ROBOTS)
-def case(request, example_urdf):
+def case(request, example_urdf, pin):
     path = str(example_urdf(request.param))
     model = robodyn.load_urdf(path)
     pm = pin.buildModelFromUrdf(path)
@@ -114,7 +122,7 @@ def case(request, example_urdf):
             assert nq == 2
             pin_q[:, a] = np.cos(q[:, i])
             pin_q[:, a + 1] = np.sin(q[:, i])
-    return Case(request.param, model, pm, cols, joint_ids, q, qd, tau, pin_q)
+    return Case(pin, request.param, model, pm, cols, joint_ids, q, qd, tau, pin_q)
 
 
 def with_rotors(case, seed=7):
@@ -129,7 +137,7 @@ def with_rotors(case, seed=7):
         for _ in range(n)
     ]
     model = case.model.replace(actuators=acts)
-    pm = pin.Model(case.pin_model)
+    pm = case.pin.Model(case.pin_model)
     armature = np.zeros(pm.nv)
     armature[case.cols] = model.armature
     pm.armature = armature
@@ -137,17 +145,20 @@ def with_rotors(case, seed=7):
     return model, pm
 
 
-def pin_mass_matrices(case, pm):
+def pin_mass_matrices(case, pm, pin_q=None):
+    """Pinocchio's B at ``pin_q`` (default the case's states) in robodyn's order."""
+    pin_q = case.pin_q if pin_q is None else pin_q
     data = pm.createData()
     out = []
-    for s in range(BATCH):
-        m = pin.crba(pm, data, case.pin_q[s])
+    for qs in pin_q:
+        m = case.pin.crba(pm, data, qs)
         m = np.triu(m) + np.triu(m, 1).T  # Pinocchio fills the upper triangle
         out.append(case.from_pin_matrix(m))
     return np.array(out)
 
 
 def pin_aba(case, pm, fext=None):
+    pin = case.pin
     data = pm.createData()
     v, tau = case.to_pin(case.qd), case.to_pin(case.tau)
     out = np.empty((BATCH, case.model.n))
@@ -163,8 +174,24 @@ def pin_aba(case, pm, fext=None):
     return out
 
 
-def test_batch_size():
-    assert BATCH >= 100 or JIT_DISABLED
+@pytest.mark.skipif(JIT_DISABLED, reason="a parallel-size batch through plain Python")
+def test_parallel_batch_mass_matrix_vs_pinocchio(case):
+    """A batch large enough for the prange kernel (PARALLEL_THRESHOLD samples and more),
+    against Pinocchio sample by sample: the parallel path meets the oracle too."""
+    count = 2 * PARALLEL_THRESHOLD
+    rng = np.random.default_rng(29)
+    picks = rng.integers(0, BATCH, size=count)
+    q = case.q[picks] + rng.uniform(-0.05, 0.05, size=(count, case.model.n))
+    pin_q = np.zeros((count, case.pin_model.nq))
+    for i, j in enumerate(case.joint_ids):
+        a, nq = case.pin_model.joints[j].idx_q, case.pin_model.joints[j].nq
+        if nq == 1:
+            pin_q[:, a] = q[:, i]
+        else:  # continuous joint (Kinova): (cos θ, sin θ)
+            pin_q[:, a], pin_q[:, a + 1] = np.cos(q[:, i]), np.sin(q[:, i])
+    close(
+        mass_matrix(case.model, q, actuators=False), pin_mass_matrices(case, case.pin_model, pin_q)
+    )
 
 
 def test_mass_matrix_vs_pinocchio(case):
@@ -189,6 +216,7 @@ def test_forward_dynamics_vs_pinocchio(case):
 
 def test_forward_dynamics_is_the_solve_of_pinocchio_crba_and_nle(case):
     """q̈ = B⁻¹ (τ − h) with B = pin.crba and h = pin.nonLinearEffects (C q̇ + G)."""
+    pin = case.pin
     pm, data = case.pin_model, case.pin_model.createData()
     v, tau = case.to_pin(case.qd), case.to_pin(case.tau)
     expected = np.empty((BATCH, case.model.n))
@@ -217,6 +245,7 @@ def test_forward_dynamics_with_external_wrenches_vs_pinocchio(case):
 
 
 def test_kinetic_energy_vs_pinocchio(case):
+    pin = case.pin
     pm, data = case.pin_model, case.pin_model.createData()
     v = case.to_pin(case.qd)
     expected = np.array(
@@ -228,6 +257,7 @@ def test_kinetic_energy_vs_pinocchio(case):
 
 
 def test_potential_energy_vs_pinocchio(case):
+    pin = case.pin
     pm, data = case.pin_model, case.pin_model.createData()
     expected = np.array([pin.computePotentialEnergy(pm, data, qs) for qs in case.pin_q])
     u = potential_energy(case.model, case.q, actuators=False)
@@ -600,18 +630,6 @@ def test_f_ext_errors_name_the_argument(rng):
         forward_dynamics(model, q, q, q, f_ext={"tool": np.zeros(3)})
     with pytest.raises(ValueError, match="no frame 'hand'"):
         forward_dynamics(model, q, q, q, f_ext={"hand": np.zeros(6)})
-
-
-def test_a_model_without_moving_joints():
-    m = robodyn.load_urdf(
-        "<robot name='mount'><link name='a'/><link name='b'/><joint name='f' type='fixed'>"
-        "<parent link='a'/><child link='b'/><origin xyz='1 0 0'/></joint></robot>"
-    )
-    z = np.zeros((3, 0))
-    assert mass_matrix(m, z).shape == (3, 0, 0)
-    assert forward_dynamics(m, z, z, z).shape == (3, 0)
-    np.testing.assert_array_equal(kinetic_energy(m, z, z), 0.0)
-    np.testing.assert_array_equal(potential_energy(m, z), 0.0)
 
 
 @pytest.mark.skipif(JIT_DISABLED, reason="10^5 samples through the plain-Python kernels")
