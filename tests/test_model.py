@@ -13,6 +13,13 @@ from robodyn import Actuator, ModelBuilder, ModelError
 from robodyn.spatial import rot_x, transform
 
 
+def _far_placement():
+    """The two-joint model's placements with the second 1e200 m away (issue 11)."""
+    t = np.stack([np.eye(4), np.eye(4)])
+    t[1, 2, 3] = 1e200
+    return t
+
+
 def _two_joint_builder():
     b = ModelBuilder("two", gravity=(0, 0, -10))
     b.add_joint(
@@ -121,8 +128,24 @@ def test_trees_are_allowed(rng):
         (dict(joint_names=["a", "a"]), "duplicate joint names"),
         (dict(gravity=[0, 0]), "gravity"),
         (dict(actuators=[Actuator(gear_ratio=0), Actuator()]), "gear ratio must be non-zero"),
-        (dict(actuators=[Actuator(viscous=-1), Actuator()]), "friction and stiffness must be"),
+        (dict(actuators=[Actuator(viscous=-1), Actuator()]), "shoulder.*viscous must be >= 0"),
         (dict(actuators=[Actuator()]), "1 actuators for 2 joints"),
+        # Issue 11 item 6: what the URDF reader refuses, every builder refuses.
+        (dict(velocity_limit=[1.0, -1.0]), "joint 'slide': velocity_limit must be >= 0"),
+        (dict(effort_limit=[-5.0, 1.0]), "joint 'shoulder': effort_limit must be >= 0"),
+        (dict(joint_names=[], parent=[], kind=[], axis=np.zeros((0, 3))), "no moving joint"),
+        # Issue 11 item 2: huge finite numbers are out of the stated ranges.
+        (dict(mass=[1.0, 1e308]), "joint 'slide'.*mass.*out of the accepted range"),
+        (dict(inertia=[np.eye(3), np.eye(3) * 1e308]), "joint 'slide'.*inertia.*accepted"),
+        (dict(com=[[0, 0, 0], [1e200, 0, 0]]), "joint 'slide'.*com.*accepted range"),
+        (dict(placement=_far_placement()), "joint 'slide' placement.*position.*accepted"),
+        (dict(gravity=[0, 0, -1e300]), "gravity.*accepted range"),
+        (dict(actuators=[Actuator(coulomb_pos=1e308), Actuator()]), "coulomb_pos.*accepted"),
+        (dict(actuators=[Actuator(), Actuator(gear_ratio=1e300)]), "slide.*gear_ratio"),
+        (dict(actuators=[Actuator(stiffness=1e300), Actuator()]), "stiffness.*accepted"),
+        (dict(actuators=[Actuator(rotor_inertia=1e300), Actuator()]), "rotor_inertia.*accepted"),
+        (dict(actuators=[Actuator(viscous="1"), Actuator()]), "viscous must be a real number"),
+        (dict(q_max=[1e300, 1.0]), "joint 'shoulder': q_max"),
     ],
 )
 def test_invalid_descriptions_raise_model_error(change, message):

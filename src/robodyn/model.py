@@ -21,13 +21,13 @@ share between threads and processes; the kernels read one packed copy,
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, fields
 
 import numpy as np
 
+from . import _describe as D
 from . import _layout as L
 from .errors import ModelError
-from .inertia import check_inertia
 
 __all__ = [
     "PRISMATIC",
@@ -120,26 +120,57 @@ class Mimic:
 ACTUATOR_FIELDS = tuple(f.name for f in fields(Actuator))
 
 
-def _float_array(value, shape, where):
+_float_array = D.float_array
+_check_transform = D.check_transform
+
+
+def _check_tree(name, names, parent, kind):
+    """The parent (n,) and kind (n,) int64 arrays, parents before children."""
+    n = len(names)
     try:
-        a = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ModelError(f"{where}: expected numbers of shape {shape}, got {value!r}") from None
-    if a.shape != shape:
-        raise ModelError(f"{where}: expected shape {shape}, got {a.shape}")
-    return a
+        par = np.array(parent, dtype=np.int64).reshape(-1)
+        kinds = np.array(kind, dtype=np.int64).reshape(-1)
+    except (TypeError, ValueError, OverflowError):
+        raise ModelError(f"model {name!r}: parent and kind must be integers") from None
+    if par.shape != (n,):
+        raise ModelError(f"model {name!r}: parent has {par.size} entries, expected {n}")
+    for i, p in enumerate(par):
+        if not -1 <= p < i:
+            raise ModelError(
+                f"joint {names[i]!r}: parent index {p} must be -1 (base) or a joint "
+                f"before it (0..{i - 1}); order joints parents first"
+            )
+    if kinds.shape != (n,) or not np.all(np.isin(kinds, (REVOLUTE, PRISMATIC))):
+        raise ModelError(f"model {name!r}: kind must be {n} values of REVOLUTE/PRISMATIC")
+    return par, kinds
 
 
-def _check_transform(t, where):
-    t = _float_array(t, (4, 4), where)
-    if not np.all(np.isfinite(t)):
-        raise ModelError(f"{where}: transform contains non-finite numbers")
-    r = t[:3, :3]
-    if np.abs(r @ r.T - np.eye(3)).max() > 1e-9 or np.linalg.det(r) < 0:
-        raise ModelError(f"{where}: rotation part is not a proper rotation matrix")
-    if np.abs(t[3] - [0.0, 0.0, 0.0, 1.0]).max() > 0:
-        raise ModelError(f"{where}: last row of a homogeneous transform must be [0, 0, 0, 1]")
-    return t
+def _check_axes(name, names, axis):
+    """Unit joint axes (n, 3); unit axes are kept bit for bit as given."""
+    n = len(names)
+    ax = _float_array(axis, (n, 3), f"model {name!r}: axis")
+    norms = np.linalg.norm(ax, axis=1)
+    for i in range(n):
+        if not np.isfinite(norms[i]) or not 1e-9 <= norms[i] <= D.MAX_LENGTH:
+            raise ModelError(f"joint {names[i]!r}: axis {ax[i]} is not a usable direction")
+    # A rebuilt model (replace, pickle) must equal its original exactly.
+    off = np.abs(norms - 1.0) > 4 * np.finfo(float).eps
+    ax[off] = ax[off] / norms[off, None]
+    return ax
+
+
+def _check_frames(name, n, frames):
+    """Frame names, parents (-1: the base) and placements, checked."""
+    fnames, fpar, fpl = [], [], []
+    for f in frames:
+        if f.name in fnames:
+            raise ModelError(f"model {name!r}: duplicate frame name {f.name!r}")
+        if isinstance(f.parent, (bool, np.bool_)) or not -1 <= f.parent < n:
+            raise ModelError(f"frame {f.name!r}: parent {f.parent!r} is not a joint index")
+        fnames.append(str(f.name))
+        fpar.append(int(f.parent))
+        fpl.append(_check_transform(f.placement, f"frame {f.name!r} placement"))
+    return fnames, fpar, fpl
 
 
 def _readonly(a, dtype=np.float64):
@@ -164,7 +195,13 @@ class Model:
         gear_ratio, rotor_inertia, viscous, coulomb_pos, coulomb_neg, stiffness,
         rest (n,) the actuators, frame_names (nf,), frame_parent (nf,) int64,
         frame_placement (nf, 4, 4), gravity (3,) in the base frame (m/s²),
-        mimic: tuple of :class:`Mimic`.
+        mimic: tuple of :class:`Mimic`,
+        massless_joints: names of the joints whose moving subtree has no mass (and,
+        revolute, no inertia): B(q) is singular there, so the direct model needs their
+        rotor inertia (``forward_dynamics`` raises ``ValueError`` otherwise).
+
+    Every number is bounded (docs/conventions.md, "Accepted ranges";
+    ``robodyn._describe``) so that no kernel can overflow.
     """
 
     def __init__(
@@ -193,89 +230,28 @@ class Model:
     ):
         names = tuple(str(s) for s in joint_names)
         n = len(names)
+        if n == 0:
+            raise ModelError(
+                f"model {name!r}: no moving joint; a Model needs at least one (revolute "
+                "or prismatic) joint"
+            )
         if len(set(names)) != n:
             dup = sorted({s for s in names if names.count(s) > 1})
             raise ModelError(f"model {name!r}: duplicate joint names {dup}")
-        par = np.array(parent, dtype=np.int64).reshape(-1)
-        if par.shape != (n,):
-            raise ModelError(f"model {name!r}: parent has {par.size} entries, expected {n}")
-        for i, p in enumerate(par):
-            if not -1 <= p < i:
-                raise ModelError(
-                    f"joint {names[i]!r}: parent index {p} must be -1 (base) or a joint "
-                    f"before it (0..{i - 1}); order joints parents first"
-                )
-        kinds = np.array(kind, dtype=np.int64).reshape(-1)
-        if kinds.shape != (n,) or not np.all(np.isin(kinds, (REVOLUTE, PRISMATIC))):
-            raise ModelError(f"model {name!r}: kind must be {n} values of REVOLUTE/PRISMATIC")
-        ax = _float_array(axis, (n, 3), f"model {name!r}: axis")
-        norms = np.linalg.norm(ax, axis=1)
-        for i in range(n):
-            if not np.isfinite(norms[i]) or norms[i] < 1e-9:
-                raise ModelError(f"joint {names[i]!r}: axis {ax[i]} is not a usable direction")
-        # Normalise, but leave unit axes bit for bit as given: a rebuilt model (replace,
-        # pickle) must equal its original exactly.
-        off = np.abs(norms - 1.0) > 4 * np.finfo(float).eps
-        ax[off] = ax[off] / norms[off, None]
+        par, kinds = _check_tree(name, names, parent, kind)
+        ax = _check_axes(name, names, axis)
         pl = _float_array(placement, (n, 4, 4), f"model {name!r}: placement")
         for i in range(n):
             _check_transform(pl[i], f"joint {names[i]!r} placement")
-        ms = _float_array(mass, (n,), f"model {name!r}: mass")
-        cm = _float_array(com, (n, 3), f"model {name!r}: com")
-        ine = _float_array(inertia, (n, 3, 3), f"model {name!r}: inertia")
-        for i in range(n):
-            if not np.all(np.isfinite(cm[i])):
-                raise ModelError(f"body of joint {names[i]!r}: com must be finite, got {cm[i]}")
-            ms[i], ine[i] = check_inertia(
-                ms[i], ine[i], f"body of joint {names[i]!r}", inertia_rtol, inertia_atol
-            )
-
-        def limits(v, default, what):
-            if v is None:
-                return np.full(n, default)
-            a = _float_array(v, (n,), f"model {name!r}: {what}")
-            if np.any(np.isnan(a)):
-                raise ModelError(f"model {name!r}: {what} contains NaN")
-            return a
-
-        qmin = limits(q_min, -np.inf, "q_min")
-        qmax = limits(q_max, np.inf, "q_max")
-        for i in range(n):
-            if qmin[i] > qmax[i]:
-                raise ModelError(
-                    f"joint {names[i]!r}: lower limit {qmin[i]} above upper limit {qmax[i]}"
-                )
-        vlim = limits(velocity_limit, np.inf, "velocity_limit")
-        elim = limits(effort_limit, np.inf, "effort_limit")
+        ms, cm, ine = D.check_bodies(name, names, mass, com, inertia, inertia_rtol, inertia_atol)
+        qmin, qmax, vlim, elim = D.check_limits(
+            name, names, q_min, q_max, velocity_limit, effort_limit
+        )
         acts = tuple(actuators) if actuators is not None else (Actuator(),) * n
-        if len(acts) != n:
-            raise ModelError(f"model {name!r}: {len(acts)} actuators for {n} joints")
-        act = np.zeros((len(ACTUATOR_FIELDS), n))
-        for i, a in enumerate(acts):
-            neg = a.coulomb_pos if a.coulomb_neg is None else a.coulomb_neg
-            row = [neg if f == "coulomb_neg" else getattr(a, f) for f in ACTUATOR_FIELDS]
-            if not all(np.isfinite(row)):
-                raise ModelError(f"joint {names[i]!r}: actuator parameters must be finite")
-            if a.gear_ratio == 0:
-                raise ModelError(f"joint {names[i]!r}: gear ratio must be non-zero")
-            if min(a.rotor_inertia, a.viscous, a.coulomb_pos, neg, a.stiffness) < 0:
-                raise ModelError(
-                    f"joint {names[i]!r}: rotor inertia, friction and stiffness must be >= 0"
-                )
-            act[:, i] = row
-        g = _float_array(gravity, (3,), f"model {name!r}: gravity")
-        if not np.all(np.isfinite(g)):
-            raise ModelError(f"model {name!r}: gravity must be finite, got {g}")
+        act = D.check_actuators(name, names, acts, ACTUATOR_FIELDS)
+        g = D.check_gravity(gravity, name)
 
-        fnames, fpar, fpl = [], [], []
-        for f in frames:
-            if f.name in fnames:
-                raise ModelError(f"model {name!r}: duplicate frame name {f.name!r}")
-            if not -1 <= f.parent < n:
-                raise ModelError(f"frame {f.name!r}: parent {f.parent} is not a joint index")
-            fnames.append(str(f.name))
-            fpar.append(int(f.parent))
-            fpl.append(_check_transform(f.placement, f"frame {f.name!r} placement"))
+        fnames, fpar, fpl = _check_frames(name, n, frames)
         for m_ in mimic:
             if not (0 <= m_.joint < n and 0 <= m_.mimicked < n) or m_.joint == m_.mimicked:
                 raise ModelError(f"model {name!r}: invalid mimic relation {m_}")
@@ -301,6 +277,8 @@ class Model:
         self.frame_placement = _readonly(np.array(fpl, dtype=np.float64).reshape(-1, 4, 4))
         self.mimic = tuple(mimic)
         self.packed = _readonly(_pack(pl, ax, kinds, par, ms, cm, ine, act))
+        # Known at freeze so that the direct model's error costs nothing per call.
+        self.massless_joints = D.massless_joints(names, par, kinds, ms, ine)
         self._frozen = True
 
     def __setattr__(self, key, value):
@@ -344,7 +322,7 @@ class Model:
                     f"model {self.name!r} has no frame {frame!r}; frames are "
                     f"{list(self.frame_names)}"
                 ) from None
-        if isinstance(frame, (int, np.integer)) and 0 <= frame < len(self.frame_names):
+        if _is_index(frame) and 0 <= frame < len(self.frame_names):
             return int(frame)
         raise ValueError(
             f"frame must be a frame name or an index in 0..{len(self.frame_names) - 1}, "
@@ -361,7 +339,7 @@ class Model:
                     f"model {self.name!r} has no joint {joint!r}; joints are "
                     f"{list(self.joint_names)}"
                 ) from None
-        if isinstance(joint, (int, np.integer)) and 0 <= joint < self.n:
+        if _is_index(joint) and 0 <= joint < self.n:
             return int(joint)
         raise ValueError(f"joint must be a name or an index in 0..{self.n - 1}, got {joint!r}")
 
@@ -398,6 +376,11 @@ class Model:
         return Model(**d)
 
 
+def _is_index(value) -> bool:
+    """An int or NumPy integer, but not a bool (True is no frame or joint index)."""
+    return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+
+
 def _pack(placement, axis, kind, parent, mass, com, inertia, act):
     """The kernels' view of a model: see ``robodyn._layout``."""
     n = kind.shape[0]
@@ -418,160 +401,5 @@ def _rebuild(description):
     return Model(**description)
 
 
-@dataclass
-class _JointSpec:
-    name: str
-    parent: int
-    kind: int
-    axis: np.ndarray
-    placement: np.ndarray
-    mass: float
-    com: np.ndarray
-    inertia: np.ndarray
-    q_min: float
-    q_max: float
-    velocity_limit: float
-    effort_limit: float
-    actuator: Actuator
-
-
-@dataclass
-class ModelBuilder:
-    """Build a :class:`Model` joint by joint, parents first.
-
-    >>> import robodyn
-    >>> b = robodyn.ModelBuilder("pendulum", gravity=(0, 0, -9.81))
-    >>> j = b.add_joint("shoulder", parent=None, kind="revolute", axis=(0, 1, 0),
-    ...                 mass=1.0, com=(0, 0, -0.5), body_frame="upper_arm")
-    >>> b.add_frame("tool", parent="shoulder", placement=robodyn.spatial.translation(z=-1.0))
-    >>> model = b.build()
-
-    Parents are joint names, joint indices, or ``None`` for the base. Frames may be
-    attached to a joint or to another frame (name), which is resolved to its joint.
-    """
-
-    name: str
-    gravity: Sequence[float] = (0.0, 0.0, -9.81)
-    source: str = ""
-    inertia_rtol: float = 1e-6
-    inertia_atol: float = 1e-6
-    _joints: list = field(default_factory=list, repr=False)
-    _frames: list = field(default_factory=list, repr=False)
-    _mimic: list = field(default_factory=list, repr=False)
-
-    def _joint_ref(self, parent, where) -> int:
-        if parent is None or (isinstance(parent, (int, np.integer)) and parent == -1):
-            return -1
-        if isinstance(parent, str):
-            for i, j in enumerate(self._joints):
-                if j.name == parent:
-                    return i
-            raise ModelError(f"{where}: parent joint {parent!r} does not exist (yet)")
-        if isinstance(parent, (int, np.integer)) and 0 <= parent < len(self._joints):
-            return int(parent)
-        raise ModelError(f"{where}: parent {parent!r} is not an existing joint")
-
-    def add_joint(
-        self,
-        name: str,
-        parent=None,
-        kind: str = "revolute",
-        axis=(0.0, 0.0, 1.0),
-        placement=None,
-        mass: float = 0.0,
-        com=(0.0, 0.0, 0.0),
-        inertia=None,
-        q_min: float = -np.inf,
-        q_max: float = np.inf,
-        velocity_limit: float = np.inf,
-        effort_limit: float = np.inf,
-        actuator: Actuator | None = None,
-        body_frame: str | None = None,
-    ) -> int:
-        """Add a joint moving a new body; returns its index.
-
-        ``placement`` (4, 4): the joint frame in the parent body's frame at q = 0.
-        ``mass``, ``com`` (3,), ``inertia`` (3, 3) about the CoM: the body, in the joint
-        frame. ``body_frame``: also add a frame of that name at the joint frame.
-        """
-        where = f"joint {name!r}"
-        if any(j.name == name for j in self._joints):
-            raise ModelError(f"{where}: a joint of that name already exists")
-        if kind not in _KINDS:
-            raise ModelError(
-                f"{where}: unknown joint kind {kind!r}; expected one of {list(_KINDS)}"
-            )
-        spec = _JointSpec(
-            name=name,
-            parent=self._joint_ref(parent, where),
-            kind=_KINDS[kind],
-            axis=_float_array(axis, (3,), f"{where} axis"),
-            placement=np.eye(4) if placement is None else _check_transform(placement, where),
-            mass=mass,
-            com=_float_array(com, (3,), f"{where} com"),
-            inertia=np.zeros((3, 3))
-            if inertia is None
-            else _float_array(inertia, (3, 3), f"{where} inertia"),
-            q_min=q_min,
-            q_max=q_max,
-            velocity_limit=velocity_limit,
-            effort_limit=effort_limit,
-            actuator=actuator or Actuator(),
-        )
-        self._joints.append(spec)
-        if body_frame is not None:
-            self.add_frame(body_frame, parent=len(self._joints) - 1)
-        return len(self._joints) - 1
-
-    def add_frame(self, name: str, parent=None, placement=None) -> None:
-        """Add a named frame fixed to joint ``parent``'s body (``None``: the base).
-
-        ``parent`` may also name an existing frame: the new frame is then placed
-        relative to it and attached to the same body.
-        """
-        where = f"frame {name!r}"
-        t = np.eye(4) if placement is None else _check_transform(placement, where)
-        if isinstance(parent, str) and not any(j.name == parent for j in self._joints):
-            for f in self._frames:
-                if f.name == parent:
-                    self._frames.append(Frame(name, f.parent, f.placement @ t))
-                    return
-            raise ModelError(f"{where}: parent {parent!r} is neither a joint nor a frame")
-        self._frames.append(Frame(name, self._joint_ref(parent, where), t))
-
-    def add_mimic(self, joint, mimicked, multiplier: float = 1.0, offset: float = 0.0) -> None:
-        """Record that ``joint`` mimics ``mimicked`` (kept, not enforced)."""
-        self._mimic.append(
-            Mimic(
-                self._joint_ref(joint, "mimic"),
-                self._joint_ref(mimicked, "mimic"),
-                float(multiplier),
-                float(offset),
-            )
-        )
-
-    def build(self) -> Model:
-        """Validate and freeze the description into a :class:`Model`."""
-        j = self._joints
-        return Model(
-            name=self.name,
-            joint_names=[s.name for s in j],
-            parent=[s.parent for s in j],
-            kind=[s.kind for s in j],
-            axis=np.array([s.axis for s in j]).reshape(-1, 3),
-            placement=np.array([s.placement for s in j]).reshape(-1, 4, 4),
-            mass=[s.mass for s in j],
-            com=np.array([s.com for s in j]).reshape(-1, 3),
-            inertia=np.array([s.inertia for s in j]).reshape(-1, 3, 3),
-            q_min=[s.q_min for s in j],
-            q_max=[s.q_max for s in j],
-            velocity_limit=[s.velocity_limit for s in j],
-            effort_limit=[s.effort_limit for s in j],
-            actuators=[s.actuator for s in j],
-            frames=self._frames,
-            gravity=self.gravity,
-            mimic=self._mimic,
-            source=self.source,
-            inertia_rtol=self.inertia_rtol,
-            inertia_atol=self.inertia_atol,
-        )
+# The builder is its own module; it lives in this namespace too, as before.
+from .builder import ModelBuilder  # noqa: E402

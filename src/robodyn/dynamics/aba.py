@@ -30,17 +30,26 @@ from ..kinematics._kernels import body_poses
 from ._actuators import armature, passive_torque
 from .rnea import body_wrenches, gravity_vector
 
+# A pivot D_i at most this fraction of the size of its terms is round-off of nothing:
+# B(q) is singular there (see forward_dynamics_sample).
+PIVOT_RTOL = 1e-12
+_FLOAT_MAX = float(np.finfo(np.float64).max)
+
 
 @njit(cache=True)
 def forward_dynamics_sample(
     pk, q, qd, tau, fext, fs, gx, gy, gz, with_actuators, t, rl, pl, sv, v, c, ia, pa, u, dv, out
 ):
-    """q̈ (n,) of one state into ``out``.
+    """q̈ (n,) of one state into ``out``; returns a status (no exception, no NaN).
 
     ``fext[fs]`` (n, 6): the body wrenches (``fs < 0``: none); gravity ``(gx, gy, gz)``
     in the base frame. Scratch: ``t`` (n, 4, 4), ``rl`` (3, 3), ``pl`` (3,), ``sv``,
     ``v``, ``c``, ``pa``, ``u`` (n, 6), ``ia`` (n, 6, 6), ``dv`` (n,); ``out`` holds
     ``u_i / D_i`` until the last pass overwrites it with q̈.
+
+    Status: ``-1`` done; ``i`` in 0..n−1: joint i's pivot ``D_i`` is not positive
+    beyond round-off (``D_i <= PIVOT_RTOL Σ_e I^A_ee S_e²``: it moves no inertia in
+    this state, B(q) is singular) and ``out`` is not valid; ``n``: a q̈ overflowed.
     """
     n = q.shape[0]
     body_poses(pk, q, n - 1, t, rl, pl)
@@ -223,9 +232,16 @@ def forward_dynamics_sample(
             sp += sv[i, e] * pa[i, e]
             uc += x * c[i, e]
         ti = tau[i]
+        # Σ I^A_ee S_e² bounds the terms summed in d (up to a factor 6, as |I^A_ef| <=
+        # sqrt(I^A_ee I^A_ff)), so a d below it by ~1e-12 is round-off of nothing.
+        scale = 0.0
+        for e in range(6):
+            scale += a[e, e] * sv[i, e] * sv[i, e]
         if with_actuators:
             d += armature(pk, i)
             ti -= passive_torque(pk, i, q[i], qd[i])
+        if not d > PIVOT_RTOL * scale:  # also d <= 0: the subtree moves no mass
+            return i
         dinv = 1.0 / d
         ui = ti - sp
         out[i] = ui * dinv  # u_i / D_i until pass 3
@@ -269,6 +285,8 @@ def forward_dynamics_sample(
         x = out[i] - dinv * (
             u[i, 0] * a0 + u[i, 1] * a1 + u[i, 2] * a2 + u[i, 3] * a3 + u[i, 4] * a4 + u[i, 5] * a5
         )
+        if not abs(x) <= _FLOAT_MAX:  # inf or NaN: a tiny pivot for huge forces
+            return n
         out[i] = x
         # The velocities are no longer needed: v[i] now holds the acceleration a_i.
         v[i, 0] = a0 + sv[i, 0] * x
@@ -277,10 +295,11 @@ def forward_dynamics_sample(
         v[i, 3] = a3 + sv[i, 3] * x
         v[i, 4] = a4 + sv[i, 4] * x
         v[i, 5] = a5 + sv[i, 5] * x
+    return -1
 
 
 @batch_kernel
-def _forward_dynamics_batch(pk, q, qd, tau, fext, gravity, with_actuators, out, nchunks):
+def _forward_dynamics_batch(pk, q, qd, tau, fext, gravity, with_actuators, out, status, nchunks):
     count, n = q.shape
     gx = gravity[0]
     gy = gravity[1]
@@ -299,7 +318,7 @@ def _forward_dynamics_batch(pk, q, qd, tau, fext, gravity, with_actuators, out, 
         dv = np.empty(n)
         for s in range(c * count // nchunks, (c + 1) * count // nchunks):
             fs = s if nf > 0 else -1
-            forward_dynamics_sample(
+            status[s] = forward_dynamics_sample(
                 pk,
                 q[s],
                 qd[s],
@@ -324,7 +343,8 @@ def _forward_dynamics_batch(pk, q, qd, tau, fext, gravity, with_actuators, out, 
             )
 
 
-_NO_FEXT = np.zeros((0, 1, 6))  # "no external wrench": never read (fs = -1)
+_NO_FEXT = np.zeros((0, 1, 6))
+# "no external wrench": never read (fs = -1)
 
 
 @njit(
@@ -334,8 +354,9 @@ _NO_FEXT = np.zeros((0, 1, 6))  # "no external wrench": never read (fs = -1)
 def _forward_dynamics_one(pk, q, qd, tau, g, with_actuators):
     """The single-state fast path: (q̈ (n,), ok).
 
-    See ``robodyn._fastpath``: ``ok`` is False when a length is wrong or a value is
-    not finite, and the caller then takes the validating path.
+    See ``robodyn._fastpath``: ``ok`` is False when a length is wrong, a value out of
+    range, or the kernel's status not "done", and the caller then takes the validating
+    path, which raises the error.
     """
     n = pk.shape[0]
     out = np.empty(n)
@@ -348,7 +369,7 @@ def _forward_dynamics_one(pk, q, qd, tau, g, with_actuators):
     w = np.empty((5, n, 6))
     ia = np.empty((n, 6, 6))
     dv = np.empty(n)
-    forward_dynamics_sample(
+    status = forward_dynamics_sample(
         pk,
         q,
         qd,
@@ -371,7 +392,7 @@ def _forward_dynamics_one(pk, q, qd, tau, g, with_actuators):
         dv,
         out,
     )
-    return out, True
+    return out, status < 0
 
 
 def forward_dynamics(
@@ -419,6 +440,7 @@ def forward_dynamics(
     g = gravity_vector(model, gravity)
     fext = body_wrenches(model, f_ext, qs, lead)
     out = np.empty(qs.shape)
+    status = np.empty(qs.shape[0], dtype=np.int64)
     _forward_dynamics_batch(
         qs.shape[0],
         model.packed,
@@ -429,5 +451,36 @@ def forward_dynamics(
         g,
         bool(actuators),
         out,
+        status,
     )
+    if status.max(initial=-1) >= 0:
+        raise _failure(model, status, lead, bool(actuators))
     return out.reshape((*lead, model.n))
+
+
+def _failure(model, status, lead, actuators: bool) -> ValueError:
+    """The error for the first sample whose kernel status is not "done"."""
+    s = int(np.flatnonzero(status >= 0)[0])
+    idx = tuple(int(k) for k in np.unravel_index(s, lead))
+    at = "" if not lead else f" at sample {idx[0] if len(idx) == 1 else idx}"
+    j = int(status[s])
+    if j == model.n:
+        return ValueError(
+            f"forward_dynamics: the result overflowed (inf/NaN) for finite input{at}: "
+            "tau, qd or f_ext are too large for this model's inertia"
+        )
+    arm = model.armature
+    dead = [x for x in model.massless_joints if not (actuators and arm[model.joint_index(x)] > 0)]
+    if dead:
+        return ValueError(
+            "forward_dynamics: B(q) is singular: joints "
+            + ", ".join(repr(x) for x in dead)
+            + " move no mass and have no rotor inertia"
+            + ("" if actuators else " (actuators=False)")
+            + "; give them rotor inertia or mass, or lock them (Model.massless_joints)"
+        )
+    return ValueError(
+        f"forward_dynamics: B(q) is singular{at}: joint {model.joint_names[j]!r} moves no "
+        "inertia about its axis in this configuration (its articulated inertia D_i "
+        f"is 0 to round-off, below {PIVOT_RTOL:g} of its terms)"
+    )
