@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
 import types
+
+import pytest
 
 import robodyn
 
@@ -26,15 +31,43 @@ def test_every_exported_name_exists_and_has_a_docstring():
             assert value.__doc__, f"robodyn.{name} has no docstring"
 
 
-def test_lazy_names_load_on_use():
-    import robodyn.symbolic
+def _fresh_python(code: str) -> dict:
+    """Run ``code`` in a new interpreter (nothing imported yet) and return the JSON it
+    prints on its last line."""
+    run = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=False
+    )
+    assert run.returncode == 0, run.stderr
+    return json.loads(run.stdout.strip().splitlines()[-1])
 
-    assert robodyn.symbolic is robodyn.__getattr__("symbolic")
-    assert robodyn.compile_dynamics is robodyn.symbolic.compile_dynamics
-    assert "compile" not in robodyn.__all__  # would shadow the builtin on import *
-    try:
+
+def test_import_robodyn_does_not_import_sympy():
+    """SymPy (about 1 s to import) loads only when ``robodyn.symbolic`` is used: checked
+    in a fresh interpreter, since this test process may have imported SymPy already."""
+    code = (
+        "import json, sys\n"
+        "import robodyn\n"
+        "before = 'sympy' in sys.modules\n"
+        "mod = robodyn.symbolic\n"
+        "print(json.dumps({'before': before, 'after': 'sympy' in sys.modules,\n"
+        "                  'name': mod.__name__}))\n"
+    )
+    got = _fresh_python(code)
+    assert got == {"before": False, "after": True, "name": "robodyn.symbolic"}
+
+
+def test_import_robodyn_symbolic_imports_sympy():
+    code = (
+        "import json, sys\n"
+        "import robodyn.symbolic\n"
+        "print(json.dumps({'sympy': 'sympy' in sys.modules}))\n"
+    )
+    assert _fresh_python(code) == {"sympy": True}
+
+
+def test_lazy_names_load_on_use():
+    for name, target in robodyn._LAZY.items():
+        value = getattr(robodyn, name)
+        assert value is (robodyn.symbolic if target is None else getattr(robodyn.symbolic, target))
+    with pytest.raises(AttributeError, match="no_such_name"):
         robodyn.no_such_name  # noqa: B018
-    except AttributeError as e:
-        assert "no_such_name" in str(e)
-    else:
-        raise AssertionError("an unknown attribute must raise AttributeError")
