@@ -9,6 +9,9 @@ mechanics: with τ = 0 and no friction, T + U is constant).
 
 from __future__ import annotations
 
+import re
+import sys
+
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -340,6 +343,103 @@ def test_invalid_arguments_name_the_argument():
         args = [kw.pop(k) for k in ("model", "controller", "t_final", "q0")]
         with pytest.raises(ValueError, match=match):
             simulate(*args, **kw)
+
+
+# --------------------------------------------------------------------------- errors
+
+# One fixed step of each kind and one adaptive method: every method must blame the same.
+ERROR_METHODS = ["rk4", "semi_implicit_euler", "DOP853"]
+T_BAD = 0.012  # s: the controller misbehaves from this time on (sample 12 at dt = 1 ms)
+
+
+class BadAfter:
+    """A controller returning ``value`` (or raising it) from ``T_BAD`` on, zero before."""
+
+    def __init__(self, value, n=1):
+        self.value, self.n = value, n
+
+    def torque(self, t, q, qd):
+        if t < T_BAD:
+            return np.zeros(self.n)
+        if isinstance(self.value, BaseException):
+            raise self.value
+        return self.value
+
+
+def _bad_time(message) -> float:
+    return float(re.search(r"at t = ([0-9.e+-]+) s", message).group(1))
+
+
+@pytest.mark.parametrize("method", ERROR_METHODS)
+@pytest.mark.parametrize("value", [np.array([1e300]), np.array([np.nan]), np.array([-np.inf])])
+def test_a_bad_controller_torque_is_named_with_its_time(method, value):
+    # At 641f096: rk4 said "qd contains non-finite values", the adaptive method raised a
+    # bare RuntimeError from solve_ivp.
+    arm = load("one_dof_arm")
+    with pytest.raises(
+        ValueError, match=r"controller returned non-finite or out-of-range torque"
+    ) as info:
+        simulate(arm, BadAfter(value), 0.05, [0.1], method=method, dt=1e-3)
+    t = _bad_time(str(info.value))
+    # Fixed steps sample the controller on the grid (exactly T_BAD); the adaptive method
+    # evaluates it at its own times, first past T_BAD within one step of 1 ms or less here.
+    if method in ("rk4", "semi_implicit_euler"):
+        assert t == T_BAD
+    else:
+        assert T_BAD <= t < T_BAD + 1e-2
+
+
+@pytest.mark.parametrize("method", ERROR_METHODS)
+@pytest.mark.parametrize(
+    "value, match",
+    [
+        (np.zeros(2), r"must return shape \(1,\), got \(2,\) at t = "),
+        ("abc", r"must return an array of 1 numbers, got str 'abc' at t = "),
+        (object(), r"must return an array of 1 numbers, got object .* at t = "),
+    ],
+)
+def test_a_controller_returning_the_wrong_thing_is_named_with_its_time(method, value, match):
+    arm = load("one_dof_arm")
+    with pytest.raises(ValueError, match=r"controller\.torque\(t, q, qd\) " + match) as info:
+        simulate(arm, BadAfter(value), 0.05, [0.1], method=method, dt=1e-3)
+    assert T_BAD <= _bad_time(str(info.value)) < T_BAD + 1e-2
+
+
+@pytest.mark.parametrize("method", ERROR_METHODS)
+def test_a_controller_that_raises_surfaces_its_own_exception_with_the_time(method):
+    arm = load("one_dof_arm")
+    error = ZeroDivisionError("the user's own bug")
+    with pytest.raises(ZeroDivisionError, match="the user's own bug") as info:
+        simulate(arm, BadAfter(error), 0.05, [0.1], method=method, dt=1e-3)
+    assert info.value is error  # unchanged, not wrapped
+    if sys.version_info >= (3, 11):  # add_note: Python 3.11+
+        (note,) = info.value.__notes__
+        assert "controller.torque" in note
+        assert T_BAD <= _bad_time(note) < T_BAD + 1e-2
+
+
+@pytest.mark.parametrize("method", ERROR_METHODS)
+def test_a_state_leaving_the_accepted_range_is_named_a_divergence_with_its_time(method):
+    # A constant torque 1e28 N·m on J = 0.0785 kg·m² (lecture notes 001) accelerates at
+    # a = 1.27e29 rad/s²; q = a t² / 2 passes the accepted ±1e30 at t = sqrt(2e30 / a)
+    # = 3.96 s, long before gravity (3.75 N·m) matters. At 641f096 nothing was raised.
+    arm = load("one_dof_arm")
+    t_cross = np.sqrt(2e30 / (1e28 / J_TOT))
+    with pytest.raises(RuntimeError, match=rf"the {method} integration diverged near t = ") as e:
+        simulate(arm, Constant([1e28]), 6.0, [0.0], method=method, dt=1e-2)
+    t = float(re.search(r"near t = ([0-9.e+-]+) s", str(e.value)).group(1))
+    # The fixed steps find it at the first sample past t_cross (RK4: within its stages,
+    # one step before); the adaptive method at one of its trial points after t_cross.
+    assert t_cross - 0.02 <= t <= 6.0
+
+
+@pytest.mark.parametrize("method", ["rk4", "semi_implicit_euler"])
+def test_an_unstable_fixed_step_is_named_a_divergence(method):
+    stiff = load("one_dof_arm").replace(
+        actuators=[robodyn.Actuator(rotor_inertia=IM, stiffness=1e6)]
+    )  # ω = 3570 rad/s: h ω = 36 at dt = 10 ms, outside both methods' stability regions
+    with pytest.raises(RuntimeError, match=rf"{method} integration diverged near t = \d"):
+        simulate(stiff, None, 10.0, [0.1], method=method, dt=1e-2)
 
 
 # --------------------------------------------------------------------------- MuJoCo

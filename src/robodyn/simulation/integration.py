@@ -3,146 +3,61 @@
 The lectures' direct dynamic model ``q̈ = f_D(q, q̇, Γ)`` (seeds/001) "simulated by
 integrator blocks": the state ``(q, q̇)`` is integrated in time with
 ``q̈ = forward_dynamics(q, q̇, τ)`` (the articulated body algorithm) and the torque ``τ``
-from a controller (:mod:`robodyn.control`). :func:`compare_control` runs one desired
-trajectory under computed-torque control with several models of the robot and tabulates
-what each costs in tracking error and torque ("good compromises lead to a good
-result").
+from a controller (:mod:`robodyn.simulation.control`). This module checks the arguments
+and assembles the result; the integrators are in ``_integrators``, the Coulomb
+regularisation in :mod:`.regularisation`, the result type in :mod:`.result`.
 """
 
 from __future__ import annotations
 
 import math
-import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
-from ..dynamics import forward_dynamics, kinetic_energy, mass_matrix, potential_energy
+from .._fastpath import STATE_BOUND
+from .._validate import positive_float
+from ..dynamics import kinetic_energy, potential_energy
 from ..model import Model
-from .control import _without_coulomb, as_dynamics
+from ._integrators import (
+    Diverged,
+    accelerations,
+    adaptive_continuous,
+    adaptive_held,
+    controller_torque,
+    first_divergence,
+    fixed_step,
+)
+from .control import as_dynamics
+from .regularisation import (
+    ADAPTIVE_METHODS,
+    FIXED_STEP_METHODS,
+    check_method,
+    choose_v_eps,
+)
+from .result import LimitViolation, SimulationResult, limit_report
 
 __all__ = [
+    "ADAPTIVE_METHODS",
+    "FIXED_STEP_METHODS",
     "LimitViolation",
     "SimulationResult",
     "choose_v_eps",
     "simulate",
 ]
 
-FIXED_STEP_METHODS = ("rk4", "semi_implicit_euler")
-ADAPTIVE_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
-# Stable step on the negative real axis, h |λ| (RK4: 2.785; semi-implicit Euler's
-# explicit velocity update: 2), and the fraction of it the automatic v_eps aims at.
-_STABLE = {"rk4": 2.785, "semi_implicit_euler": 2.0}
-_AUTO_V_EPS = 1e-3
-_AUTO_MARGIN = 0.25
+_MAX_STEPS = 50_000_000
 
 
-@dataclass(frozen=True)
-class LimitViolation:
-    """Where a joint left its limits during a simulation.
-
-    ``quantity`` is ``"position"`` (``q`` outside ``[q_min, q_max]``, ``side`` ``"below"``
-    or ``"above"``) or ``"velocity"`` (``|q̇|`` above ``velocity_limit``, side
-    ``"above"``); ``limit`` the limit crossed, ``t_first`` / ``t_last`` the first and last
-    sample times outside it (s), ``worst`` the extreme value reached (rad, m, rad/s,
-    m/s) and ``fraction`` the fraction of samples outside.
-    """
-
-    joint: int
-    name: str
-    quantity: str
-    side: str
-    limit: float
-    t_first: float
-    t_last: float
-    worst: float
-    fraction: float
-
-
-@dataclass(frozen=True)
-class SimulationResult:
-    """A simulated motion, sampled at ``t`` (N,) s.
-
-    Attributes:
-        t: sample times (N,), s; 0 to ``t_final``, spaced ``dt`` (the last interval may
-            be shorter).
-        q, qd, qdd: joint positions, velocities and accelerations (N, n) (rad, m, /s,
-            /s²); ``qdd[k]`` is the direct model's acceleration at ``(t_k, q_k, qd_k,
-            tau_k)``.
-        tau: the joint torque applied at each sample (N, n), N·m or N; with a zero-order
-            hold, the torque held from ``t_k`` on (the last sample: the torque held up
-            to it).
-        kinetic, potential: energies (N,) J (``robodyn.kinetic_energy`` /
-            ``potential_energy`` of the simulated model, with its actuator terms when
-            ``actuators``); ``energy = kinetic + potential``. NaN where the plant is a
-            provider without a ``potential_energy`` method.
-        method, dt, control_period, v_eps: how it was integrated (``control_period``
-            ``None``: the controller was evaluated continuously, in every
-            right-hand-side evaluation; ``v_eps``: the Coulomb regularisation velocity
-            used, ``None`` where there was none or the law was exact).
-        evaluations: calls of the direct dynamic model; ``controller_calls``: calls of
-            ``controller.torque``.
-        limit_violations: :class:`LimitViolation` records, one per joint and limit
-            crossed (empty: the motion stayed within the limits).
-        success, reason: the integrator's verdict (docs/conventions.md, "Results"):
-            ``success`` True and ``reason`` ``"completed"`` when the motion reached
-            ``t_final`` (a failed integration raises instead).
-    """
-
-    t: np.ndarray
-    q: np.ndarray
-    qd: np.ndarray
-    qdd: np.ndarray
-    tau: np.ndarray
-    kinetic: np.ndarray
-    potential: np.ndarray
-    energy: np.ndarray
-    method: str
-    dt: float
-    control_period: float | None
-    v_eps: float | None
-    evaluations: int
-    controller_calls: int
-    limit_violations: tuple
-    success: bool
-    reason: str
-
-    @property
-    def energy_drift(self) -> float:
-        """``max_k |E(t_k) − E(0)|`` (J)."""
-        return float(np.max(np.abs(self.energy - self.energy[0])))
-
-    @property
-    def relative_energy_drift(self) -> float:
-        """:attr:`energy_drift` over the largest kinetic energy of the run.
-
-        The largest kinetic energy is the energy exchanged between T and U, a scale that
-        does not depend on where U is zero; a run that never moves falls back to
-        ``|E(0)|`` (or 1 J if that is 0).
-        """
-        scale = float(np.max(self.kinetic))
-        if not scale > 0:
-            scale = abs(float(self.energy[0])) or 1.0
-        return self.energy_drift / scale
-
-
-# --------------------------------------------------------------------------- validation
-
-
-def _positive(value, name) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a positive number, got {value!r}") from None
-    if not (math.isfinite(x) and x > 0):
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-    return x
+# --------------------------------------------------------------------------- arguments
 
 
 def _vector(value, n, name) -> np.ndarray:
-    a = np.array(value, dtype=np.float64)
+    """A finite float64 (n,) array; ``ValueError`` naming ``name`` otherwise."""
+    try:
+        a = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be {n} numbers, got {value!r:.80}") from None
     if a.shape != (n,):
         raise ValueError(f"{name} must have shape ({n},), got shape {a.shape}")
     if not np.isfinite(a).all():
@@ -161,294 +76,103 @@ def _plant(model, actuators):
     return None, provider, int(n)
 
 
-def _has_coulomb(model: Model) -> bool:
-    return bool(np.any(model.coulomb_pos > 0) or np.any(model.coulomb_neg > 0))
+def _time_grid(t_final, dt) -> np.ndarray:
+    """Sample times 0, dt, ..., t_final (the last interval may be shorter)."""
+    steps = math.ceil(t_final / dt - 1e-9)
+    if steps > _MAX_STEPS:
+        raise ValueError(f"t_final / dt = {t_final / dt:.3g} steps is too many")
+    times = np.minimum(np.arange(steps + 1) * dt, t_final)
+    times[-1] = t_final
+    return times
 
 
-def _friction_rate(model: Model, q0) -> np.ndarray:
-    """Per joint ``F_s (B⁻¹)_ii`` at q0 (1/s² per unit v_eps⁻¹): the regularised
-    friction's linearised rate is this over v_eps."""
-    binv = np.linalg.inv(mass_matrix(model, q0, actuators=True))
-    return np.maximum(model.coulomb_pos, model.coulomb_neg) * np.diag(binv)
-
-
-def choose_v_eps(model, q0, method: str, dt: float, v_eps="auto", actuators: bool = True):
-    """The Coulomb regularisation velocity :func:`simulate` uses (``None``: none needed).
-
-    ``v_eps="auto"``: ``1e-3`` (rad/s, m/s) for the adaptive methods; for the fixed-step
-    ones the larger of ``1e-3`` and the value that puts the regularised friction's
-    linearised rate ``F_s (B⁻¹)_ii(q0) / v_eps`` at a quarter of the method's stability
-    bound ``h |λ| < 2.785`` (RK4) or ``2`` (semi-implicit Euler). A number is used as
-    given (0: the exact, chattering ``sign`` law); a fixed step that the given value
-    makes unstable raises a ``RuntimeWarning``.
-    """
-    if method not in FIXED_STEP_METHODS + ADAPTIVE_METHODS:
+def _hold_every(control_period, dt):
+    """Steps per control period (None: no hold); a non-multiple of dt is refused."""
+    if control_period is None:
+        return None
+    control_period = positive_float(control_period, "control_period")
+    ratio = control_period / dt
+    every = round(ratio)
+    if every < 1 or abs(ratio - every) > 1e-9 * max(1.0, ratio):
         raise ValueError(
-            f"method must be one of {list(FIXED_STEP_METHODS + ADAPTIVE_METHODS)}, got {method!r}"
+            f"control_period ({control_period:g} s) must be a whole multiple of dt ({dt:g} s)"
         )
-    dt = _positive(dt, "dt")
-    auto = isinstance(v_eps, str)
-    if auto and v_eps != "auto":
-        raise ValueError(f"v_eps must be 'auto', 0 or a positive velocity, got {v_eps!r}")
-    if not auto:
-        try:
-            x = float(v_eps)
-        except (TypeError, ValueError):
-            raise ValueError(
-                f"v_eps must be 'auto', 0 or a positive velocity, got {v_eps!r}"
-            ) from None
-        if not (math.isfinite(x) and x >= 0):
-            raise ValueError(f"v_eps must be 'auto', 0 or a positive velocity, got {v_eps!r}")
-    if not isinstance(model, Model) or not actuators or not _has_coulomb(model):
-        return None
-    if auto:
-        if method not in _STABLE:
-            return _AUTO_V_EPS
-        rate = float(np.max(_friction_rate(model, q0)))
-        return max(_AUTO_V_EPS, dt * rate / (_AUTO_MARGIN * _STABLE[method]))
-    if x == 0:
-        return None
-    if method in _STABLE:
-        hl = dt * float(np.max(_friction_rate(model, q0))) / x
-        if hl > _STABLE[method]:
-            warnings.warn(
-                f"v_eps = {x:g} makes the regularised Coulomb friction unstable for "
-                f"{method} at dt = {dt:g} (h|λ| = {hl:.3g} > {_STABLE[method]}): the motion "
-                "will chatter; raise v_eps or lower dt",
-                RuntimeWarning,
-                stacklevel=3,
-            )
-    return x
+    return every
 
 
-# --------------------------------------------------------------------------- dynamics
+def _external(f_ext, provider, n):
+    """``f_ext`` checked: None, a function of time, a mapping or a finite (n, 6) array."""
+    if f_ext is not None and provider is not None:
+        raise ValueError("f_ext needs a robodyn.Model as the plant, not a dynamics provider")
+    if f_ext is None or callable(f_ext) or isinstance(f_ext, Mapping):
+        return f_ext
+    f_ext = np.asarray(f_ext, dtype=np.float64)
+    if f_ext.shape != (n, 6) or not np.isfinite(f_ext).all():
+        raise ValueError(
+            f"f_ext must be a finite ({n}, 6) array, a {{frame: wrench}} mapping or a "
+            f"function of time returning one, got shape {f_ext.shape}"
+        )
+    return f_ext
 
 
-def _accelerations(model, provider, actuators, v_eps, f_ext, counter):
-    """``acc(t, q, qd, tau) -> q̈`` for the plant, counting calls in ``counter[0]``."""
-    if provider is not None:
-
-        def acc(t, q, qd, tau):
-            counter[0] += 1
-            b = provider.mass_matrix(q)
-            return np.linalg.solve(b, tau - provider.nonlinear_effects(q, qd))
-
-        return acc
-    act = bool(actuators)
-    fd_model = model if v_eps is None else _without_coulomb(model)
-    cpos, cneg = model.coulomb_pos, model.coulomb_neg
-    inv = 0.0 if v_eps is None else 1.0 / v_eps
-    fext_fn = f_ext if callable(f_ext) else None
-    fext_const = None if callable(f_ext) else f_ext
-    if v_eps is None and f_ext is None:
-
-        def acc(t, q, qd, tau):
-            counter[0] += 1
-            return forward_dynamics(fd_model, q, qd, tau, actuators=act)
-
-        return acc
-
-    def acc(t, q, qd, tau):
-        counter[0] += 1
-        if v_eps is not None:
-            s = np.tanh(qd * inv)
-            tau = tau - np.where(s > 0, cpos * s, cneg * s)
-        f = fext_fn(t) if fext_fn is not None else fext_const
-        return forward_dynamics(fd_model, q, qd, tau, f_ext=f, actuators=act)
-
-    return acc
+def _check_controller(controller, method, control_period) -> None:
+    if controller is not None and not callable(getattr(controller, "torque", None)):
+        raise ValueError(
+            "controller must be None or an object with a method torque(t, q, qd), got "
+            f"{type(controller).__name__}"
+        )
+    sampled = bool(getattr(controller, "sampled", False))
+    if sampled and method in ADAPTIVE_METHODS and control_period is None:
+        raise ValueError(
+            f"controller {type(controller).__name__} is sampled (it keeps state between "
+            f"calls); with the adaptive method {method!r} give control_period= for a "
+            "zero-order hold"
+        )
 
 
-def _controller(controller, n, counter):
-    if controller is None:
-        zero = np.zeros(n)
-
-        def torque(t, q, qd):
-            return zero
-
-        return torque
-    method = controller.torque
-
-    def torque(t, q, qd):
-        counter[0] += 1
-        tau = method(t, q, qd)
-        if type(tau) is not np.ndarray or tau.dtype != np.float64 or tau.shape != (n,):
-            tau = np.ascontiguousarray(tau, dtype=np.float64)
-            if tau.shape != (n,):
-                raise ValueError(
-                    f"controller.torque(t, q, qd) must return shape ({n},), got {tau.shape}"
-                )
-        return tau
-
-    return torque
+# --------------------------------------------------------------------------- running
 
 
-# --------------------------------------------------------------------------- integrators
-
-
-def _fixed_step(acc, torque, times, q0, qd0, method, every):
-    steps = times.shape[0] - 1
-    n = q0.shape[0]
-    Q = np.empty((steps + 1, n))
-    V = np.empty((steps + 1, n))
-    A = np.empty((steps + 1, n))
-    T = np.empty((steps + 1, n))
-    q = q0.copy()
-    v = qd0.copy()
-    tau = None
-    rk4 = method == "rk4"
-    k = 0
+def _integrate(acc, torque, times, q0, qd0, method, every, tolerances):
+    """Run the chosen integrator; a divergence raises ``RuntimeError`` with the time."""
+    dt = times[1] - times[0] if times.shape[0] > 1 else times[0]
     try:
-        for k in range(steps):
-            t = times[k]
-            if k % every == 0:
-                tau = torque(t, q, v)
-            h = times[k + 1] - t
-            a1 = acc(t, q, v, tau)
-            Q[k] = q
-            V[k] = v
-            A[k] = a1
-            T[k] = tau
-            if rk4:
-                hh = 0.5 * h
-                th = t + hh
-                v2 = v + hh * a1
-                a2 = acc(th, q + hh * v, v2, tau)
-                v3 = v + hh * a2
-                a3 = acc(th, q + hh * v2, v3, tau)
-                v4 = v + h * a3
-                a4 = acc(t + h, q + h * v3, v4, tau)
-                h6 = h / 6.0
-                q = q + h6 * (v + 2.0 * (v2 + v3) + v4)
-                v = v + h6 * (a1 + 2.0 * (a2 + a3) + a4)
-            else:  # semi-implicit (symplectic) Euler: velocity first, then position
-                v = v + h * a1
-                q = q + h * v
-    except ValueError as exc:  # a non-finite state: the explicit step diverged
-        if np.isfinite(q).all() and np.isfinite(v).all():
-            raise
+        if method in FIXED_STEP_METHODS:
+            out = fixed_step(acc, torque, times, q0, qd0, method, every or 1)
+        elif every is None:
+            out = adaptive_continuous(acc, torque, times, q0, qd0, method, *tolerances)
+        else:
+            out = adaptive_held(acc, torque, times, q0, qd0, method, *tolerances, every)
+        t_bad = first_divergence(times, out[0], out[1])
+        if t_bad is not None:
+            raise Diverged(t_bad)
+    except Diverged as exc:
+        advice = (
+            f" (dt = {dt:g} s); use a smaller dt or an adaptive method"
+            if method in FIXED_STEP_METHODS
+            else "; check the model and the controller's gains"
+        )
         raise RuntimeError(
-            f"simulate: the {method} integration diverged near t = {times[k]:.6g} s "
-            f"(dt = {times[1] - times[0]:g} s); use a smaller dt or an adaptive method"
-        ) from exc
-    if tau is None:
-        tau = torque(times[0], q, v)
-    Q[steps] = q
-    V[steps] = v
-    T[steps] = tau
-    A[steps] = acc(times[steps], q, v, tau)
-    return Q, V, A, T, True, "fixed step"
+            f"simulate: the {method} integration diverged near t = {exc.t:.6g} s (the state "
+            f"became non-finite or exceeded ±{STATE_BOUND:g}){advice}"
+        ) from None
+    return out
 
 
-def _adaptive_continuous(acc, torque, times, q0, qd0, method, rtol, atol, max_step):
-    n = q0.shape[0]
-
-    def rhs(t, y):
-        q = y[:n]
-        v = y[n:]
-        return np.concatenate((v, acc(t, q, v, torque(t, q, v))))
-
-    sol = solve_ivp(
-        rhs,
-        (times[0], times[-1]),
-        np.concatenate((q0, qd0)),
-        method=method,
-        t_eval=times,
-        rtol=rtol,
-        atol=atol,
-        max_step=max_step,
-    )
-    if sol.status != 0 or sol.y.shape[1] != times.shape[0]:
-        raise RuntimeError(f"simulate: the integrator {method} failed: {sol.message}")
-    Q = np.ascontiguousarray(sol.y[:n].T)
-    V = np.ascontiguousarray(sol.y[n:].T)
-    T = np.empty_like(Q)
-    A = np.empty_like(Q)
-    for k in range(times.shape[0]):
-        T[k] = torque(times[k], Q[k], V[k])
-        A[k] = acc(times[k], Q[k], V[k], T[k])
-    return Q, V, A, T, True, sol.message
-
-
-def _adaptive_held(acc, torque, times, q0, qd0, method, rtol, atol, max_step, every):
-    n = q0.shape[0]
-    count = times.shape[0]
-    Q = np.empty((count, n))
-    V = np.empty((count, n))
-    A = np.empty((count, n))
-    T = np.empty((count, n))
-    y = np.concatenate((q0, qd0))
-    message = ""
-    for start in range(0, count - 1, every):
-        stop = min(start + every, count - 1)
-        tau = torque(times[start], y[:n].copy(), y[n:].copy())
-
-        def rhs(t, z, tau=tau):
-            v = z[n:]
-            return np.concatenate((v, acc(t, z[:n], v, tau)))
-
-        sol = solve_ivp(
-            rhs,
-            (times[start], times[stop]),
-            y,
-            method=method,
-            t_eval=times[start : stop + 1],
-            rtol=rtol,
-            atol=atol,
-            max_step=max_step,
-        )
-        if sol.status != 0:
-            raise RuntimeError(
-                f"simulate: the integrator {method} failed after t = {times[start]}: {sol.message}"
-            )
-        Q[start:stop] = sol.y[:n, :-1].T
-        V[start:stop] = sol.y[n:, :-1].T
-        T[start:stop] = tau
-        y = sol.y[:, -1].copy()
-        message = sol.message
-    Q[-1] = y[:n]
-    V[-1] = y[n:]
-    T[-1] = T[-2] if count > 1 else torque(times[0], Q[0], V[0])
-    for k in range(count):
-        A[k] = acc(times[k], Q[k], V[k], T[k])
-    return Q, V, A, T, True, message
-
-
-def _limit_report(model, t, q, qd) -> tuple:
-    if model is None:
-        return ()
-    out = []
-    count = t.shape[0]
-    for j in range(model.n):
-        checks = (
-            ("position", "below", q[:, j] < model.q_min[j], model.q_min[j], q[:, j], np.min),
-            ("position", "above", q[:, j] > model.q_max[j], model.q_max[j], q[:, j], np.max),
-            (
-                "velocity",
-                "above",
-                np.abs(qd[:, j]) > model.velocity_limit[j],
-                model.velocity_limit[j],
-                np.abs(qd[:, j]),
-                np.max,
-            ),
-        )
-        for quantity, side, bad, limit, values, extreme in checks:
-            if bad.any():
-                idx = np.flatnonzero(bad)
-                out.append(
-                    LimitViolation(
-                        joint=j,
-                        name=model.joint_names[j],
-                        quantity=quantity,
-                        side=side,
-                        limit=float(limit),
-                        t_first=float(t[idx[0]]),
-                        t_last=float(t[idx[-1]]),
-                        worst=float(extreme(values[idx])),
-                        fraction=idx.shape[0] / count,
-                    )
-                )
-    return tuple(out)
+def _energies(plant_model, provider, Q, V, actuators):
+    """(kinetic, potential, the model whose limits apply or None)."""
+    if plant_model is not None:
+        kin = kinetic_energy(plant_model, Q, V, actuators=actuators)
+        pot = potential_energy(plant_model, Q, actuators=actuators)
+        return kin, pot, plant_model
+    kin = 0.5 * np.einsum("ki,kij,kj->k", V, provider.mass_matrix(Q), V)
+    pot_fn = getattr(provider, "potential_energy", None)
+    if callable(pot_fn):
+        pot = np.asarray(pot_fn(Q), dtype=np.float64)
+    else:
+        pot = np.full_like(kin, np.nan)
+    limits_model = getattr(provider, "model", None)
+    return kin, pot, limits_model if isinstance(limits_model, Model) else None
 
 
 # --------------------------------------------------------------------------- simulate
@@ -527,87 +251,40 @@ def simulate(
         (kinetic + potential) and the joint-limit violations.
 
     Raises:
-        ValueError: a bad argument (named in the message). RuntimeError: the adaptive
-        integrator failed, or a fixed step diverged (the state became non-finite).
+        ValueError: a bad argument (named in the message), or a controller whose
+        ``torque`` returned something other than ``n`` finite numbers of at most
+        ``1e30`` in magnitude (the message names ``controller.torque`` and the time).
+        RuntimeError: the integration diverged (the state became non-finite or left
+        ``|q|, |q̇| <= 1e30``; the message gives the time), or an adaptive integrator
+        failed otherwise. An exception raised by ``controller.torque`` itself propagates
+        unchanged, with the time as a note (``add_note``, Python 3.11+).
     """
     plant_model, provider, n = _plant(model, actuators)
-    t_final = _positive(t_final, "t_final")
-    dt = _positive(dt, "dt")
+    t_final = positive_float(t_final, "t_final")
+    dt = positive_float(dt, "dt")
     q0 = _vector(q0, n, "q0")
     qd0 = np.zeros(n) if qd0 is None else _vector(qd0, n, "qd0")
-    if method not in FIXED_STEP_METHODS + ADAPTIVE_METHODS:
-        raise ValueError(
-            f"method must be one of {list(FIXED_STEP_METHODS + ADAPTIVE_METHODS)}, got {method!r}"
-        )
-    rtol = _positive(rtol, "rtol")
-    atol = _positive(atol, "atol")
-    max_step = _positive(max_step, "max_step") if max_step != np.inf else np.inf
-    steps = math.ceil(t_final / dt - 1e-9)
-    if steps > 50_000_000:
-        raise ValueError(f"t_final / dt = {t_final / dt:.3g} steps is too many")
-    times = np.minimum(np.arange(steps + 1) * dt, t_final)
-    times[-1] = t_final
-    every = None
-    if control_period is not None:
-        control_period = _positive(control_period, "control_period")
-        ratio = control_period / dt
-        every = round(ratio)
-        if every < 1 or abs(ratio - every) > 1e-9 * max(1.0, ratio):
-            raise ValueError(
-                f"control_period ({control_period:g} s) must be a whole multiple of dt ({dt:g} s)"
-            )
-    if f_ext is not None and provider is not None:
-        raise ValueError("f_ext needs a robodyn.Model as the plant, not a dynamics provider")
-    if f_ext is not None and not callable(f_ext) and not isinstance(f_ext, Mapping):
-        f_ext = np.asarray(f_ext, dtype=np.float64)
-        if f_ext.shape != (n, 6) or not np.isfinite(f_ext).all():
-            raise ValueError(
-                f"f_ext must be a finite ({n}, 6) array, a {{frame: wrench}} mapping or a "
-                f"function of time returning one, got shape {f_ext.shape}"
-            )
-    if controller is not None and not callable(getattr(controller, "torque", None)):
-        raise ValueError(
-            "controller must be None or an object with a method torque(t, q, qd), got "
-            f"{type(controller).__name__}"
-        )
-    sampled = bool(getattr(controller, "sampled", False))
-    if sampled and method in ADAPTIVE_METHODS and control_period is None:
-        raise ValueError(
-            f"controller {type(controller).__name__} is sampled (it keeps state between "
-            f"calls); with the adaptive method {method!r} give control_period= for a "
-            "zero-order hold"
-        )
+    check_method(method)
+    rtol = positive_float(rtol, "rtol")
+    atol = positive_float(atol, "atol")
+    max_step = positive_float(max_step, "max_step") if max_step != np.inf else np.inf
+    times = _time_grid(t_final, dt)
+    every = _hold_every(control_period, dt)
+    f_ext = _external(f_ext, provider, n)
+    _check_controller(controller, method, control_period)
     used_v_eps = choose_v_eps(plant_model, q0, method, dt, v_eps, actuators)
     if controller is not None and callable(getattr(controller, "reset", None)):
         controller.reset()
 
     evaluations = [0]
     calls = [0]
-    acc = _accelerations(plant_model, provider, actuators, used_v_eps, f_ext, evaluations)
-    torque = _controller(controller, n, calls)
-    if method in FIXED_STEP_METHODS:
-        out = _fixed_step(acc, torque, times, q0, qd0, method, every or 1)
-    elif every is None:
-        out = _adaptive_continuous(acc, torque, times, q0, qd0, method, rtol, atol, max_step)
-    else:
-        out = _adaptive_held(acc, torque, times, q0, qd0, method, rtol, atol, max_step, every)
-    Q, V, A, T, success, message = out
-
-    if plant_model is not None:
-        kin = kinetic_energy(plant_model, Q, V, actuators=actuators)
-        pot = potential_energy(plant_model, Q, actuators=actuators)
-        limits_model = plant_model
-    else:
-        kin = 0.5 * np.einsum("ki,kij,kj->k", V, provider.mass_matrix(Q), V)
-        pot_fn = getattr(provider, "potential_energy", None)
-        pot = (
-            np.asarray(pot_fn(Q), dtype=np.float64)
-            if callable(pot_fn)
-            else np.full_like(kin, np.nan)
-        )
-        limits_model = getattr(provider, "model", None)
-        if not isinstance(limits_model, Model):
-            limits_model = None
+    acc = accelerations(plant_model, provider, actuators, used_v_eps, f_ext, evaluations)
+    torque = controller_torque(controller, n, calls)
+    tolerances = (rtol, atol, max_step)
+    Q, V, A, T, success, message = _integrate(
+        acc, torque, times, q0, qd0, method, every, tolerances
+    )
+    kin, pot, limits_model = _energies(plant_model, provider, Q, V, actuators)
     return SimulationResult(
         t=times,
         q=Q,
@@ -623,7 +300,7 @@ def simulate(
         v_eps=used_v_eps,
         evaluations=evaluations[0],
         controller_calls=calls[0],
-        limit_violations=_limit_report(limits_model, times, Q, V),
+        limit_violations=limit_report(limits_model, times, Q, V),
         success=success,
-        reason="completed" if success else message,
+        message=message,
     )

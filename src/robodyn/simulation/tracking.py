@@ -13,10 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._validate import positive_float
 from ..model import Model
 from ..motion.trajectory import Trajectory
 from .control import ComputedTorque, ModelDynamics, Reference, as_dynamics
-from .integration import SimulationResult, _positive, choose_v_eps, simulate
+from .integration import SimulationResult, choose_v_eps, simulate
 
 __all__ = ["ControlComparison", "ControlRow", "compare_control"]
 
@@ -126,7 +127,7 @@ def compare_control(
     if "exact" in models:
         raise ValueError("models must not contain 'exact': that row is always the plant")
     q0 = trajectory.q[0]
-    used = choose_v_eps(plant, q0, method, _positive(dt, "dt"), v_eps, actuators)
+    used = choose_v_eps(plant, q0, method, positive_float(dt, "dt"), v_eps, actuators)
     exact = ModelDynamics(plant, actuators=actuators, v_eps=used)
     controllers = {"exact": ComputedTorque(exact, kp, kd, trajectory)}
     for name, m in models.items():

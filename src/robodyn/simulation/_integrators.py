@@ -1,0 +1,274 @@
+"""The integrators behind :func:`robodyn.simulate` and the right-hand side they step.
+
+Each integrator takes ``acc(t, q, qd, tau) -> q̈`` and ``torque(t, q, qd) -> τ`` (built
+here from the plant and the controller) and returns the sampled ``(Q, V, A, T, success,
+message)``, each array (N, n). Failures are classified where they happen: a controller
+that returns a bad torque (``ValueError`` naming ``controller.torque`` and the time), a
+controller that raises (its own exception, with the time as a note), a state that
+diverges (:class:`Diverged`, turned into a ``RuntimeError`` by ``simulate``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .._fastpath import STATE_BOUND
+from ..dynamics import forward_dynamics
+from .control import _without_coulomb
+
+# The dynamics functions accept states and torques within ±STATE_BOUND (1e30,
+# docs/conventions.md "Accepted ranges"); beyond it a motion has diverged and a torque
+# is out of range.
+TORQUE_BOUND = STATE_BOUND
+
+
+class Diverged(Exception):
+    """The state became non-finite or left ``|x| <= STATE_BOUND`` near time ``t`` (s)."""
+
+    def __init__(self, t: float):
+        super().__init__(f"the state diverged near t = {t:.6g} s")
+        self.t = float(t)
+
+
+def _in_range(x, bound) -> bool:
+    return bool(np.isfinite(x).all() and np.max(np.abs(x), initial=0.0) <= bound)
+
+
+def first_divergence(times, Q, V):
+    """The first sample time (s) where ``Q`` or ``V`` (N, n) is out of range, else None."""
+    bad = ~(np.isfinite(Q) & np.isfinite(V)).all(axis=1)
+    with np.errstate(invalid="ignore"):
+        bad |= (np.abs(Q) > STATE_BOUND).any(axis=1) | (np.abs(V) > STATE_BOUND).any(axis=1)
+    idx = np.flatnonzero(bad)
+    return None if idx.shape[0] == 0 else float(times[idx[0]])
+
+
+# --------------------------------------------------------------------------- right-hand side
+
+
+def _finite(q, qd) -> bool:
+    """Whether both are finite and within ±STATE_BOUND."""
+    return _in_range(q, STATE_BOUND) and _in_range(qd, STATE_BOUND)
+
+
+def accelerations(model, provider, actuators, v_eps, f_ext, counter):
+    """``acc(t, q, qd, tau) -> q̈`` for the plant, counting calls in ``counter[0]``.
+
+    A non-finite state (the integration diverged) raises :class:`Diverged`.
+    """
+    if provider is not None:
+
+        def acc(t, q, qd, tau):  # a diverged state is caught after the run
+            counter[0] += 1
+            b = provider.mass_matrix(q)
+            return np.linalg.solve(b, tau - provider.nonlinear_effects(q, qd))
+
+        return acc
+    act = bool(actuators)
+    fd_model = model if v_eps is None else _without_coulomb(model)
+    cpos, cneg = model.coulomb_pos, model.coulomb_neg
+    inv = 0.0 if v_eps is None else 1.0 / v_eps
+    fext_fn = f_ext if callable(f_ext) else None
+    fext_const = None if callable(f_ext) else f_ext
+    if v_eps is None and f_ext is None:
+
+        def acc(t, q, qd, tau):
+            counter[0] += 1
+            try:
+                return forward_dynamics(fd_model, q, qd, tau, actuators=act)
+            except ValueError:  # forward_dynamics refuses a state out of range
+                if _finite(q, qd):
+                    raise
+                raise Diverged(t) from None
+
+        return acc
+
+    def acc(t, q, qd, tau):
+        counter[0] += 1
+        if v_eps is not None:
+            s = np.tanh(qd * inv)
+            tau = tau - np.where(s > 0, cpos * s, cneg * s)
+        f = fext_fn(t) if fext_fn is not None else fext_const
+        try:
+            return forward_dynamics(fd_model, q, qd, tau, f_ext=f, actuators=act)
+        except ValueError:  # forward_dynamics refuses a state out of range
+            if _finite(q, qd):
+                raise
+            raise Diverged(t) from None
+
+    return acc
+
+
+def _call_controller(method, t, q, qd):
+    """``method(t, q, qd)``; an exception it raises propagates with the time as a note."""
+    try:
+        return method(t, q, qd)
+    except Exception as exc:
+        if hasattr(exc, "add_note"):  # Python 3.11+
+            exc.add_note(f"raised by controller.torque(t, q, qd) at t = {t:.6g} s in simulate")
+        raise
+
+
+def _as_torque(tau, n, t, q, qd) -> np.ndarray:
+    """The controller's return value as a checked float64 (n,) array."""
+    if type(tau) is not np.ndarray or tau.dtype != np.float64:
+        try:
+            tau = np.asarray(tau, dtype=np.float64)
+        except (TypeError, ValueError, OverflowError):
+            raise ValueError(
+                f"controller.torque(t, q, qd) must return an array of {n} numbers, got "
+                f"{type(tau).__name__} {tau!r:.80} at t = {t:.6g} s"
+            ) from None
+    if tau.shape != (n,):
+        raise ValueError(
+            f"controller.torque(t, q, qd) must return shape ({n},), got {tau.shape} "
+            f"at t = {t:.6g} s"
+        )
+    if not _in_range(tau, TORQUE_BOUND):
+        if not _finite(q, qd):
+            raise Diverged(t)
+        shown = np.array2string(tau, precision=3, threshold=12)
+        raise ValueError(
+            f"controller returned non-finite or out-of-range torque {shown} at t = {t:.6g} s "
+            f"(every |τ| must be finite and <= {TORQUE_BOUND:g} N·m or N)"
+        )
+    return tau if tau.flags.c_contiguous else np.ascontiguousarray(tau)
+
+
+def controller_torque(controller, n, counter):
+    """``torque(t, q, qd) -> τ`` (n,) from ``controller`` (None: zero), counting calls."""
+    if controller is None:
+        zero = np.zeros(n)
+
+        def torque(t, q, qd):
+            return zero
+
+        return torque
+    method = controller.torque
+
+    def torque(t, q, qd):
+        counter[0] += 1
+        return _as_torque(_call_controller(method, t, q, qd), n, t, q, qd)
+
+    return torque
+
+
+# --------------------------------------------------------------------------- fixed step
+
+
+def _rk4_step(acc, t, h, q, v, a1, tau):
+    """One classical Runge-Kutta step from ``(q, v)`` with ``a1 = acc(t, q, v, tau)``."""
+    hh = 0.5 * h
+    th = t + hh
+    v2 = v + hh * a1
+    a2 = acc(th, q + hh * v, v2, tau)
+    v3 = v + hh * a2
+    a3 = acc(th, q + hh * v2, v3, tau)
+    v4 = v + h * a3
+    a4 = acc(t + h, q + h * v3, v4, tau)
+    h6 = h / 6.0
+    return q + h6 * (v + 2.0 * (v2 + v3) + v4), v + h6 * (a1 + 2.0 * (a2 + a3) + a4)
+
+
+def fixed_step(acc, torque, times, q0, qd0, method, every):
+    """RK4 or semi-implicit Euler on the grid ``times``, the torque held ``every`` steps."""
+    steps = times.shape[0] - 1
+    n = q0.shape[0]
+    Q, V, A, T = (np.empty((steps + 1, n)) for _ in range(4))
+    q = q0.copy()
+    v = qd0.copy()
+    tau = None
+    rk4 = method == "rk4"
+    for k in range(steps):
+        t = times[k]
+        if k % every == 0:
+            tau = torque(t, q, v)
+        h = times[k + 1] - t
+        a1 = acc(t, q, v, tau)
+        Q[k], V[k], A[k], T[k] = q, v, a1, tau
+        if rk4:
+            q, v = _rk4_step(acc, t, h, q, v, a1, tau)
+        else:  # semi-implicit (symplectic) Euler: velocity first, then position
+            v = v + h * a1
+            q = q + h * v
+    if tau is None:
+        tau = torque(times[0], q, v)
+    Q[steps], V[steps], T[steps] = q, v, tau
+    A[steps] = acc(times[steps], q, v, tau)
+    return Q, V, A, T, True, "fixed step"
+
+
+# --------------------------------------------------------------------------- adaptive
+
+
+def _solve(rhs, t0, t1, y0, t_eval, method, rtol, atol, max_step):
+    """:func:`scipy.integrate.solve_ivp` over ``[t0, t1]``; a failure raises.
+
+    A failure where the state left its range raises :class:`Diverged`, any other a
+    ``RuntimeError`` naming the method, the time reached and SciPy's message.
+    """
+    sol = solve_ivp(
+        rhs, (t0, t1), y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
+        max_step=max_step,
+    )  # fmt: skip
+    if sol.status != 0 or sol.y.shape[1] != t_eval.shape[0]:
+        t_end = float(sol.t[-1]) if sol.t.shape[0] else t0
+        n = y0.shape[0] // 2
+        if sol.y.shape[1] and first_divergence(sol.t, sol.y[:n].T, sol.y[n:].T) is not None:
+            raise Diverged(first_divergence(sol.t, sol.y[:n].T, sol.y[n:].T))
+        raise RuntimeError(
+            f"simulate: the integrator {method} failed at t = {t_end:.6g} s: {sol.message}"
+        )
+    return sol
+
+
+def adaptive_continuous(acc, torque, times, q0, qd0, method, rtol, atol, max_step):
+    """solve_ivp over the whole run, the controller evaluated in every right-hand side."""
+    n = q0.shape[0]
+
+    def rhs(t, y):
+        q = y[:n]
+        v = y[n:]
+        return np.concatenate((v, acc(t, q, v, torque(t, q, v))))
+
+    y0 = np.concatenate((q0, qd0))
+    sol = _solve(rhs, times[0], times[-1], y0, times, method, rtol, atol, max_step)
+    Q = np.ascontiguousarray(sol.y[:n].T)
+    V = np.ascontiguousarray(sol.y[n:].T)
+    T = np.empty_like(Q)
+    A = np.empty_like(Q)
+    for k in range(times.shape[0]):
+        T[k] = torque(times[k], Q[k], V[k])
+        A[k] = acc(times[k], Q[k], V[k], T[k])
+    return Q, V, A, T, True, sol.message
+
+
+def adaptive_held(acc, torque, times, q0, qd0, method, rtol, atol, max_step, every):
+    """solve_ivp restarted at every control instant, the torque held between them."""
+    n = q0.shape[0]
+    count = times.shape[0]
+    Q, V, A, T = (np.empty((count, n)) for _ in range(4))
+    y = np.concatenate((q0, qd0))
+    message = ""
+    for start in range(0, count - 1, every):
+        stop = min(start + every, count - 1)
+        tau = torque(times[start], y[:n].copy(), y[n:].copy())
+
+        def rhs(t, z, tau=tau):
+            v = z[n:]
+            return np.concatenate((v, acc(t, z[:n], v, tau)))
+
+        t_eval = times[start : stop + 1]
+        sol = _solve(rhs, times[start], times[stop], y, t_eval, method, rtol, atol, max_step)
+        Q[start:stop] = sol.y[:n, :-1].T
+        V[start:stop] = sol.y[n:, :-1].T
+        T[start:stop] = tau
+        y = sol.y[:, -1].copy()
+        message = sol.message
+    Q[-1] = y[:n]
+    V[-1] = y[n:]
+    T[-1] = T[-2] if count > 1 else torque(times[0], Q[0], V[0])
+    for k in range(count):
+        A[k] = acc(times[k], Q[k], V[k], T[k])
+    return Q, V, A, T, True, message
