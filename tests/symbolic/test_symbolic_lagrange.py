@@ -28,7 +28,9 @@ def planar_2r():
 
 def test_planar_2r_reproduces_the_lecture_closed_forms(planar_2r):
     r = planar_2r
-    m1, m2, l1, lc1, lc2, i1, i2, g = _symbols("m1", "m2", "l1", "lc1", "lc2", "I1zz", "I2zz", "g")
+    m1, m2, l1, lc1, lc2, i1, i2, g = _symbols(
+        "m1", "m2", "l1", "lc1", "lc2", "Izz1_c", "Izz2_c", "g"
+    )
     t1, t2 = r.q
     # Lecture notes 003, with "+l1", "+l2" read as the inertias I1, I2 (erratum).
     h11 = m1 * lc1**2 + i1 + m2 * (l1**2 + lc2**2 + 2 * l1 * lc2 * sp.cos(t2)) + i2
@@ -149,7 +151,7 @@ def test_symbolic_model_names_and_subsets():
     model = robodyn.models.load("planar_2r")
     view = symbolic_model(model, "symbolic")
     names = {s.name for s in view.parameters}
-    assert {"m1", "m2", "lc1", "lc2", "l1", "I1zz", "I2zz", "g"} <= names
+    assert {"m1", "m2", "lc1", "lc2", "l1", "Izz1_c", "Izz2_c", "g"} <= names
     assert view.com[0][0] == sp.Symbol("lc1", real=True)
     assert view.gravity[1] == -sp.Symbol("g", real=True)
     sub = symbolic_model(model, ["m1", "gravity"])
@@ -158,9 +160,16 @@ def test_symbolic_model_names_and_subsets():
     with pytest.raises(ValueError, match="unknown parameter 'm9'"):
         symbolic_model(model, ["m9"])
     general = symbolic_model(model, "symbolic", keep_zeros=True)
-    assert {"I1xx", "I1xy", "c1y", "l1y", "gx"} <= {s.name for s in general.parameters}
+    assert {"Ixx1_c", "Ixy1_c", "cy1", "l1y", "gx"} <= {s.name for s in general.parameters}
     puma = symbolic_model(robodyn.models.load("puma560"), "symbolic")
-    assert {"Ia1", "Fv1", "Fsp1", "Fsn1", "c2x", "l0"} <= {s.name for s in puma.parameters}
+    assert {"Ia1", "Fv1", "Fsp1", "Fsn1", "cx2", "l0"} <= {s.name for s in puma.parameters}
+    latex = {s.name: t for s, t in general.latex_names.items()}
+    assert latex["Izz1_c"] == "I_{c1,zz}" and latex["cy1"] == "c_{1y}"
+    # Identification's names: shared only where the quantity is the same (mass,
+    # armature, viscous friction); its origin-referred XX1 …, MX1 … are other names.
+    origin = set(robodyn.identification.parameter_names(model))
+    shared = origin & {s.name for s in general.parameters}
+    assert shared == {f"{p}{k}" for p in ("m", "Ia", "Fv") for k in (1, 2)}
 
 
 def test_numbers_become_exact_and_rotations_exactly_orthogonal(rng):

@@ -70,7 +70,7 @@ def test_small_angle_on_the_lecture_arm():
     exact = lagrange(model, "symbolic", actuators=False)
     small = simplify(exact, small_angle=True)
     m1, m2, l1, lc1, lc2, i1, i2 = (
-        sp.Symbol(s, real=True) for s in ("m1", "m2", "l1", "lc1", "lc2", "I1zz", "I2zz")
+        sp.Symbol(s, real=True) for s in ("m1", "m2", "l1", "lc1", "lc2", "Izz1_c", "Izz2_c")
     )
     h11 = m1 * lc1**2 + i1 + m2 * (l1**2 + lc2**2 + 2 * l1 * lc2) + i2  # cos θ2 -> 1
     assert equivalent(small.B[0, 0], h11).equal

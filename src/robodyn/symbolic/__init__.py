@@ -2,7 +2,8 @@
 
 The same :class:`robodyn.Model` as the numeric core, seen through SymPy
 (:func:`symbolic_model`: joint variables q, q̇, q̈ as symbols; every parameter numeric
-or a readable symbol — m1, l1, lc1, I1zz, Ia1, Fv1 …):
+or a readable symbol — m1, l1, lc1, Izz1_c, Ia1, Fv1 …;
+docs/conventions.md, "Parameter names"):
 
 - :func:`lagrange`: the lectures' Lagrange method (per-body Jacobians, B(q),
   Christoffel symbols, C, G, Γ);

@@ -11,9 +11,11 @@ category           names (j: joint / body number from 1)                       u
 =================  ==========================================================  ==========
 ``"mass"``         ``m{j}``                                                    kg
 ``"com"``          ``lc{j}`` when the CoM lies on one body axis, else          m
-                   ``c{j}x``, ``c{j}y``, ``c{j}z`` (body frame)
-``"inertia"``      ``I{j}xx``, ``I{j}xy``, ``I{j}xz``, ``I{j}yy``, ``I{j}yz``,       kg·m²
-                   ``I{j}zz``: about the CoM, body axes (docs/conventions.md)
+                   ``cx{j}``, ``cy{j}``, ``cz{j}`` (body frame)
+``"inertia"``      ``Ixx{j}_c``, ``Ixy{j}_c``, ``Ixz{j}_c``, ``Iyy{j}_c``,           kg·m²
+                   ``Iyz{j}_c``, ``Izz{j}_c``: about the CoM (``_c``), body axes;
+                   identification's ``XX{j}`` … ``ZZ{j}`` are about the body
+                   origin, a different quantity (docs/conventions.md)
 ``"geometry"``     ``l{k}`` (or ``l{k}x``, ``l{k}y``, ``l{k}z``): the offset of      m
                    the joint carried by body k (0: the base) from body k's
                    origin, in body k's frame; ``l{k}_{j}`` when body k carries
@@ -170,15 +172,15 @@ class _Candidate:
 
 
 def _latex_name(name: str) -> str:
-    """``lc1 -> l_{c1}``, ``I1zz -> I_{1,zz}``, ``Fsp2 -> F_{s2}^{+}`` …"""
+    """``lc1 -> l_{c1}``, ``Izz1_c -> I_{c1,zz}``, ``Fsp2 -> F_{s2}^{+}`` …"""
     for pattern, fmt in (
         (r"^q(\d+)$", r"q_{\1}"),
         (r"^qd(\d+)$", r"\\dot{q}_{\1}"),
         (r"^qdd(\d+)$", r"\\ddot{q}_{\1}"),
         (r"^m(\d+)$", r"m_{\1}"),
         (r"^lc(\d+)$", r"l_{c\1}"),
-        (r"^c(\d+)([xyz])$", r"c_{\1\2}"),
-        (r"^I(\d+)([xyz]{2})$", r"I_{\1,\2}"),
+        (r"^c([xyz])(\d+)$", r"c_{\2\1}"),
+        (r"^I([xyz]{2})(\d+)_c$", r"I_{c\2,\1}"),
         (r"^l(\d+)$", r"l_{\1}"),
         (r"^l(\d+)([xyz])$", r"l_{\1\2}"),
         (r"^l(\d+)_(\d+)([xyz]?)$", r"l_{\1,\2\3}"),
@@ -339,12 +341,12 @@ def _candidates(model: Model, keep_zeros: bool) -> dict[str, _Candidate]:
         else:  # a CoM on a negative axis keeps its signed component names
             for k in range(3):
                 if keep_zeros or c[k] != 0:
-                    add(f"c{j + 1}{'xyz'[k]}", "com", c[k], ((1, ("com", j, k)),))
+                    add(f"c{'xyz'[k]}{j + 1}", "com", c[k], ((1, ("com", j, k)),))
     for j in range(n):
         for a, b in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)):
             v = float(exact_number(model.inertia[j][a, b]))
             if keep_zeros or v != 0.0:
-                name = f"I{j + 1}{'xyz'[a]}{'xyz'[b]}"
+                name = f"I{'xyz'[a]}{'xyz'[b]}{j + 1}_c"
                 add(name, "inertia", v, ((1, ("inertia", j, a, b)), (1, ("inertia", j, b, a))))
     siblings = {}
     for j in range(n):
@@ -413,7 +415,7 @@ def symbolic_model(
         parameters: ``"numeric"`` (every parameter is its exact number), ``"symbolic"``
             (every non-zero parameter is a symbol), or a collection of categories
             (``"mass"``, ``"com"``, ``"inertia"``, ``"geometry"``, ``"gravity"``,
-            ``"actuators"``) and parameter names (``"m1"``, ``"lc2"``, ``"I1zz"`` …).
+            ``"actuators"``) and parameter names (``"m1"``, ``"lc2"``, ``"Izz1_c"`` …).
         keep_zeros: make zero parameters symbols too (the general model of this
             structure); by default they are structural zeros.
 
