@@ -219,3 +219,42 @@ def test_load_dh_errors_name_the_file(tmp_path, text, message):
     path.write_text(text)
     with pytest.raises(ModelError, match=message):
         robodyn.io.dh.load_dh(path)
+
+
+# Issue 11, items 2 and 6: a DH table gets the same checks as a URDF, and its errors
+# name the row and the field (a DH table is a description: ModelError).
+@pytest.mark.parametrize(
+    ("row", "message"),
+    [
+        (dict(a="x"), r"DH row 1 \(link2\): a must be a real number, got 'x'"),
+        (dict(inertia="abc"), r"DH row 1 \(link2\): inertia must be real numbers of shape"),
+        (dict(inertia=[[1, 0], [0, 1]]), r"DH row 1.*inertia must be real numbers of shape"),
+        (dict(com=[0, 0]), r"DH row 1.*com must be real numbers of shape \(3,\)"),
+        (dict(mass="1"), r"DH row 1.*mass must be a real number"),
+        (dict(alpha=1j), r"DH row 1.*alpha must be a real number"),
+        (dict(d=True), r"DH row 1.*d must be a real number, got True"),
+        (dict(kind=3), r"DH row 1.*kind must be"),
+        (dict(parent=True), r"DH row 1.*parent must be a row index"),
+        (dict(actuator="motor"), r"DH row 1.*actuator must be an Actuator"),
+        (dict(velocity_limit=-1.0), r"joint 'joint2': velocity_limit must be >= 0"),
+        (dict(effort_limit=-2.0), r"joint 'joint2': effort_limit must be >= 0"),
+        (dict(a=1e308), r"DH row 1.*a \(m\) 1e\+308 is out of the accepted range"),
+        (dict(d=-1e200), r"DH row 1.*d \(m\) 1e\+200 is out of the accepted range"),
+        (dict(mass=1e308), r"joint 'joint2'.*mass \(kg\) 1e\+308 is out of the accepted range"),
+        (
+            dict(actuator=robodyn.Actuator(coulomb_pos=1e308)),
+            r"joint 'joint2'.*coulomb_pos 1e\+308 is out of the accepted range",
+        ),
+    ],
+)
+def test_bad_row_fields_name_row_and_field(row, message):
+    rows = [DHLink(a=0.3, mass=1.0), DHLink(**{"a": 0.2, "mass": 1.0, **row})]
+    with pytest.raises(ModelError, match=message):
+        robodyn.from_dh(rows)
+
+
+def test_bad_base_and_tool_are_model_errors():
+    with pytest.raises(ModelError, match="base"):
+        robodyn.from_dh([DHLink(a=1.0, mass=1.0)], base="abc")
+    with pytest.raises(ModelError, match="tool"):
+        robodyn.from_dh([DHLink(a=1.0, mass=1.0)], tool=np.eye(3))

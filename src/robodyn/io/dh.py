@@ -28,6 +28,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from .._describe import MAX_LENGTH, bounded, float_array
+from .._fastpath import STATE_BOUND
 from ..inertia import rotate
 from ..model import Actuator, Model, ModelBuilder, ModelError
 from ..spatial import rot_x, rot_z, transform
@@ -65,6 +67,69 @@ def _dh_standard_tail(a, alpha):
 def _head(theta, d):
     """Rz(θ) Tz(d)."""
     return transform(rot_z(theta), (0.0, 0.0, d))
+
+
+_SCALARS = (
+    "a",
+    "alpha",
+    "d",
+    "theta",
+    "offset",
+    "mass",
+    "q_min",
+    "q_max",
+    "velocity_limit",
+    "effort_limit",
+)
+
+
+def _real(value, where: str, field: str, shape=()):
+    """``value`` as float64 of ``shape``; ModelError naming the row and the field."""
+    try:
+        a = np.asarray(value)
+        ok = a.dtype.kind in "iuf" and a.shape == shape
+    except (TypeError, ValueError):  # ragged sequences
+        ok = False
+    if not ok:
+        want = "a real number" if shape == () else f"real numbers of shape {shape}"
+        raise ModelError(f"{where}: {field} must be {want}, got {value!r}")
+    return a.astype(np.float64)
+
+
+def _check_row(r: DHLink, where: str) -> None:
+    """Types of a row's fields (values are checked by the Model)."""
+    for f in _SCALARS:
+        _real(getattr(r, f), where, f)
+    _real(r.com, where, "com", (3,))
+    if r.inertia is not None:
+        _real(r.inertia, where, "inertia", (3, 3))
+    if not isinstance(r.kind, str):
+        raise ModelError(f"{where}: kind must be 'revolute' or 'prismatic', got {r.kind!r}")
+    if r.actuator is not None and not isinstance(r.actuator, Actuator):
+        raise ModelError(f"{where}: actuator must be an Actuator or None, got {r.actuator!r}")
+    for f in ("name", "joint_name"):
+        if getattr(r, f) is not None and not isinstance(getattr(r, f), str):
+            raise ModelError(f"{where}: {f} must be a string or None, got {getattr(r, f)!r}")
+    p = r.parent
+    if p is not None and (isinstance(p, (bool, np.bool_)) or not isinstance(p, (int, np.integer))):
+        raise ModelError(f"{where}: parent must be a row index or None, got {p!r}")
+
+
+def _bounded_row(r: DHLink, where: str) -> None:
+    """Lengths within ±MAX_LENGTH, angles within ±STATE_BOUND (docs/conventions.md)."""
+    lengths = [("a", r.a), ("d", r.d)] + ([("offset", r.offset)] * (r.kind == "prismatic"))
+    for f, v in lengths:
+        bounded(v, MAX_LENGTH, where, f"{f} (m)")
+    for f in ("alpha", "theta", "offset"):
+        bounded(getattr(r, f), STATE_BOUND, where, f"{f} (rad)")
+
+
+def _add_joint(builder, where: str, *args, **kwargs) -> None:
+    """``builder.add_joint``, its ModelError prefixed with the row."""
+    try:
+        builder.add_joint(*args, **kwargs)
+    except ModelError as e:
+        raise ModelError(f"{where}: {e}") from None
 
 
 def _as_link(row, i) -> DHLink:
@@ -110,12 +175,13 @@ def from_dh(
     rows = [_as_link(r, i) for i, r in enumerate(links)]
     if not rows:
         raise ModelError("a DH table needs at least one row")
-    t_base = np.eye(4) if base is None else np.asarray(base, dtype=float)
+    t_base = np.eye(4) if base is None else float_array(base, (4, 4), "DH table: base")
     b = ModelBuilder(name, gravity=gravity, source=source)
     b.add_frame("base", parent=None, placement=t_base)
     tails = []  # per row: body (joint) frame -> DH link frame
     for i, r in enumerate(rows):
-        where = f"DH row {i} ({r.name or f'link{i + 1}'})"
+        where = f"DH row {i} ({r.name if isinstance(r.name, str) else f'link{i + 1}'})"
+        _check_row(r, where)
         if r.kind not in ("revolute", "prismatic"):
             raise ModelError(f"{where}: kind must be 'revolute' or 'prismatic', got {r.kind!r}")
         if r.kind == "revolute" and r.theta != 0.0:
@@ -131,6 +197,7 @@ def from_dh(
         vals = (r.a, r.alpha, r.d, r.theta, r.offset)
         if not all(np.isfinite(v) for v in vals):
             raise ModelError(f"{where}: DH parameters must be finite, got {vals}")
+        _bounded_row(r, where)
         theta0 = r.offset if r.kind == "revolute" else r.theta
         d0 = r.d if r.kind == "revolute" else r.offset
         parent = i - 1 if r.parent == -2 else r.parent
@@ -154,12 +221,9 @@ def from_dh(
         tails.append(tail)
         inertia_dh = np.zeros((3, 3)) if r.inertia is None else np.asarray(r.inertia, float)
         com_dh = np.asarray(r.com, dtype=float)
-        if com_dh.shape != (3,) or inertia_dh.shape != (3, 3):
-            raise ModelError(
-                f"{where}: com must be (3,) and inertia (3, 3), got "
-                f"{com_dh.shape} and {inertia_dh.shape}"
-            )
-        b.add_joint(
+        _add_joint(
+            b,
+            where,
             r.joint_name or f"joint{i + 1}",
             parent=parent,
             kind=r.kind,
@@ -179,7 +243,8 @@ def from_dh(
     b.add_frame(
         "tool",
         parent=last,
-        placement=tails[last] @ (np.eye(4) if tool is None else np.asarray(tool, dtype=float)),
+        placement=tails[last]
+        @ (np.eye(4) if tool is None else float_array(tool, (4, 4), "DH table: tool")),
     )
     return b.build()
 
