@@ -373,7 +373,7 @@ def test_singular_values_match_numpy_svd_of_the_jacobian(reference, rows, rng):
         j = robodyn.jacobian(model, q, "tool", reference=reference)
         if rows is not None:
             j = j[:, list(rows)]
-        s = singular_values(model, q, "tool", reference, rows)
+        s = singular_values(model, q, "tool", reference=reference, rows=rows)
         k = min(j.shape[1], model.n)
         assert s.shape == (BATCH, k)
         np.testing.assert_allclose(s, np.linalg.svd(j, compute_uv=False), rtol=1e-13, atol=1e-15)
@@ -381,7 +381,7 @@ def test_singular_values_match_numpy_svd_of_the_jacobian(reference, rows, rng):
         with np.errstate(divide="ignore"):  # tree branches off the tool: zero columns
             expect = s[:, 0] / s[:, -1]
         np.testing.assert_allclose(
-            condition_number(model, q, "tool", rows, reference=reference), expect, rtol=1e-13
+            condition_number(model, q, "tool", rows=rows, reference=reference), expect, rtol=1e-13
         )
 
 

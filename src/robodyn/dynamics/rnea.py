@@ -19,6 +19,7 @@ from .. import _validate
 from .._batch import batch_kernel
 from .._fastpath import GRAVITY, JIT_DISABLED, PACKED, VECTOR, vector_ok
 from .._layout import AXIS, COM, INERTIA, KIND, MASS, PARENT
+from ..kinematics.jacobians import check_reference
 from ._actuators import armature, passive_torque
 from ._motion import body_motion
 
@@ -133,9 +134,6 @@ _NO_FEXT = np.zeros((1, 1, 6))
 _NO_WRENCHES = np.zeros((1, 1, 6))
 
 
-REFERENCES = ("world", "local", "spatial")
-
-
 def gravity_vector(model, gravity) -> np.ndarray:
     """The gravity (3,) to use: the model's for ``None``, else a finite (3,) vector (m/s²,
     base frame); anything else (a bool, a scalar, a wrong shape) is a ``ValueError``.
@@ -152,13 +150,6 @@ def gravity_vector(model, gravity) -> np.ndarray:
         raise ValueError(
             f"gravity must be None (the model's) or a finite (3,) vector (m/s², base frame): {exc}"
         ) from None
-
-
-def check_reference(reference) -> str:
-    """``reference`` if it is one of :data:`REFERENCES`, else a ``ValueError``."""
-    if not isinstance(reference, str) or reference not in REFERENCES:
-        raise ValueError(f"reference must be one of {REFERENCES}, got {reference!r}")
-    return reference
 
 
 def body_wrenches(model, f_ext, q, lead) -> np.ndarray | None:

@@ -53,13 +53,13 @@ def _selected_jacobian(model, q, frame, reference, rows):
     return jacobian(model, q, frame, reference=reference)[..., idx, :]
 
 
-def singular_values(model, q, frame, reference: str = "world", rows=None) -> np.ndarray:
+def singular_values(model, q, frame="tool", *, reference: str = "world", rows=None) -> np.ndarray:
     """Singular values of the (row-selected) Jacobian, largest first.
 
     Args:
         model: the robot.
         q: joint positions ``(n,)`` or ``(..., n)`` (rad, m).
-        frame: frame name or index (see :func:`robodyn.jacobian`).
+        frame: frame name or index (see :func:`robodyn.jacobian`); default ``"tool"``.
         reference: ``"world"``, ``"local"`` or ``"spatial"`` (see :func:`robodyn.jacobian`).
         rows: Jacobian rows to keep (indices into ``[vx, vy, vz, wx, wy, wz]``);
             default all six.
@@ -72,7 +72,7 @@ def singular_values(model, q, frame, reference: str = "world", rows=None) -> np.
     return np.linalg.svd(j, compute_uv=False)
 
 
-def manipulability(model, q, frame, rows=None, *, reference: str = "world") -> np.ndarray:
+def manipulability(model, q, frame="tool", *, reference: str = "world", rows=None) -> np.ndarray:
     """Yoshikawa's manipulability measure w = √det(J Jᵀ) of the row-selected Jacobian.
 
     Yoshikawa, "Manipulability of robotic mechanisms", Int. J. Robotics Research 4(2),
@@ -93,22 +93,22 @@ def manipulability(model, q, frame, rows=None, *, reference: str = "world") -> n
             f"{model.name!r} has n = {model.n} joints, so det(J Jᵀ) = 0 everywhere; select "
             f"at most {model.n} rows (a planar arm: rows=(0, 1) for the x-y velocity)"
         )
-    return np.prod(singular_values(model, q, frame, reference, idx), axis=-1)
+    return np.prod(singular_values(model, q, frame, reference=reference, rows=idx), axis=-1)
 
 
-def condition_number(model, q, frame, rows=None, *, reference: str = "world") -> np.ndarray:
+def condition_number(model, q, frame="tool", *, reference: str = "world", rows=None) -> np.ndarray:
     """2-norm condition number σ_max / σ_min of the row-selected Jacobian ``(...)``.
 
     ``inf`` where σ_min = 0 (also when J = 0). Args as :func:`singular_values`.
     """
-    s = singular_values(model, q, frame, reference, rows)
+    s = singular_values(model, q, frame, reference=reference, rows=rows)
     smax, smin = s[..., 0], s[..., -1]
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(smin > 0.0, smax / np.where(smin > 0.0, smin, 1.0), np.inf)
 
 
 def is_singular(
-    model, q, frame, tol: float = 1e-9, rows=None, *, reference: str = "world"
+    model, q, frame="tool", *, reference: str = "world", rows=None, tol: float = 1e-9
 ) -> np.ndarray:
     """Whether the row-selected Jacobian is rank-deficient (rank < min(r, n)).
 
@@ -124,13 +124,15 @@ def is_singular(
     Returns:
         ``(...)`` bool (a NumPy bool scalar for one configuration).
     """
+    if isinstance(tol, bool) or not isinstance(tol, (int, float, np.integer, np.floating)):
+        raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
     if not (np.isfinite(tol) and tol >= 0):
         raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
-    s = singular_values(model, q, frame, reference, rows)
+    s = singular_values(model, q, frame, reference=reference, rows=rows)
     return s[..., -1] <= tol * s[..., 0]
 
 
-def mobility(bodies: int, joints, m: int = 6) -> int:
+def mobility(bodies: int, joints, *, m: int = 6) -> int:
     """Degrees of freedom of a mechanism by Grübler's formula (lecture notes 003).
 
         DOF = m (N − 1 − J) + Σ_{i=1..J} f_i

@@ -260,7 +260,7 @@ def _target(geo: _Planar, target_pose, tol: float):
     return (float(e @ ex), float(e @ ey), phi), ""
 
 
-def analytic_ik(model, target_pose, frame=None, *, tol: float = 1e-9) -> AnalyticIK:
+def analytic_ik(model, target_pose, frame="tool", *, tol: float = 1e-9) -> AnalyticIK:
     """All closed-form inverse-kinematics solutions of a planar 2R or 3R arm.
 
     Lecture notes 003, "inverse kinematics" (multiple solutions); the formulas and
@@ -300,7 +300,7 @@ def analytic_ik(model, target_pose, frame=None, *, tol: float = 1e-9) -> Analyti
             known for it; use the numerical ``inverse_kinematics``).
         ValueError: ``target_pose`` has the wrong shape or non-finite values.
     """
-    k = model.frame_index("tool" if frame is None else frame)
+    k = model.frame_index(frame)
     geo = _planar_geometry(model, k)
     if not (np.isfinite(tol) and tol >= 0):
         raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")

@@ -18,7 +18,7 @@ from .. import _validate
 from ..model import REVOLUTE
 from .analysis import select_rows
 from .forward import forward_kinematics
-from .jacobians import _REFERENCES, jacobian
+from .jacobians import check_reference, jacobian
 
 __all__ = ["frame_acceleration_bias", "jacobian_derivative", "joint_velocities"]
 
@@ -41,7 +41,7 @@ def joint_velocities(
     model,
     q,
     twist,
-    frame,
+    frame="tool",
     *,
     point=None,
     reference: str = "world",
@@ -156,7 +156,9 @@ def _velocities(model, q, qd, frame, point):
     return z, p, w, v, body, pf, wf, vf, rf
 
 
-def jacobian_derivative(model, q, qd, frame, point=None, reference: str = "world") -> np.ndarray:
+def jacobian_derivative(
+    model, q, qd, frame="tool", *, point=None, reference: str = "world"
+) -> np.ndarray:
     """Time derivative J̇ ``(..., 6, n)`` of :func:`robodyn.jacobian` along q̇.
 
     For acceleration-level work: ẍ = J q̈ + J̇ q̇ (see :func:`frame_acceleration_bias`).
@@ -182,8 +184,7 @@ def jacobian_derivative(model, q, qd, frame, point=None, reference: str = "world
     Returns:
         ``(..., 6, n)``; columns of joints that do not move the frame are zero.
     """
-    if reference not in _REFERENCES:
-        raise ValueError(f"reference must be one of {list(_REFERENCES)}, got {reference!r}")
+    check_reference(reference)
     (qs, qds), lead = _validate.states(model, (q, "q"), (qd, "qd"))
     count, n = qs.shape
     z, p, w, v, body, pf, wf, vf, rf = _velocities(model, qs, qds, frame, point)
@@ -216,7 +217,7 @@ def jacobian_derivative(model, q, qd, frame, point=None, reference: str = "world
 
 
 def frame_acceleration_bias(
-    model, q, qd, frame, point=None, reference: str = "world"
+    model, q, qd, frame="tool", *, point=None, reference: str = "world"
 ) -> np.ndarray:
     """The velocity-product term J̇ q̇ ``(..., 6)``: the frame's acceleration at q̈ = 0.
 

@@ -100,8 +100,9 @@ def forward_kinematics(model, q) -> np.ndarray:
     return out.reshape((*lead, model.n, 4, 4))
 
 
-def frame_pose(model, q, frame) -> np.ndarray:
-    """Pose ``(..., 4, 4)`` of a named frame (name or index) in the base frame."""
+def frame_pose(model, q, frame="tool") -> np.ndarray:
+    """Pose ``(..., 4, 4)`` of a named frame (name or index; default ``"tool"``) in the
+    base frame."""
     qs, lead = _validate.state(model, q, "q")
     k = model.frame_index(frame)
     pk = model.packed

@@ -607,7 +607,7 @@ def _positive_float(value, name: str, allow_zero: bool) -> float:
 def inverse_kinematics(
     model,
     target_pose,
-    frame,
+    frame="tool",
     q0=None,
     *,
     position_only: bool = False,
@@ -628,7 +628,7 @@ def inverse_kinematics(
         target_pose: desired pose of the frame in the base frame, ``(4, 4)`` or a batch
             ``(..., 4, 4)`` (homogeneous transforms, m). With ``position_only`` only
             the position column is used (the rotation block is not checked).
-        frame: a frame name (``model.frame_names``) or index.
+        frame: a frame name (``model.frame_names``) or index; default ``"tool"``.
         q0: first start ``(n,)`` or per target ``(..., n)`` (rad, m; leading axes
             broadcast against the targets'), clamped into the limits. Default: the
             middle of each joint's range (0 for an unlimited revolute joint).

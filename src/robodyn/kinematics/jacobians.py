@@ -22,6 +22,15 @@ from .._layout import AXIS, COM, KIND, PARENT
 from ._kernels import body_poses
 
 _REFERENCES = {"world": 0, "local": 1, "spatial": 2}
+# The one vocabulary of ``reference=`` (Jacobians, their derivatives, joint reactions).
+REFERENCES = tuple(_REFERENCES)
+
+
+def check_reference(reference) -> str:
+    """``reference`` if it is one of :data:`REFERENCES`, else a ``ValueError`` naming it."""
+    if not isinstance(reference, str) or reference not in _REFERENCES:
+        raise ValueError(f"reference must be one of {list(REFERENCES)}, got {reference!r}")
+    return reference
 
 
 @njit(cache=True)
@@ -129,13 +138,14 @@ def _com_jacobians_batch(pk, q, out, nchunks):
                 _columns(pk, t, i, px, py, pz, 0, rl, o)
 
 
-def jacobian(model, q, frame, point=None, reference: str = "world") -> np.ndarray:
+def jacobian(model, q, frame="tool", *, point=None, reference: str = "world") -> np.ndarray:
     """Geometric Jacobian ``(..., 6, n)`` of a frame, rows ``[linear; angular]``.
 
     Args:
         model: the robot.
         q: joint positions ``(n,)`` or ``(..., n)``.
-        frame: a frame name (see ``model.frame_names``) or index.
+        frame: a frame name (see ``model.frame_names``) or index; default ``"tool"``
+            (every built-in model has one).
         point: optional point ``(3,)`` given in the frame's coordinates (m); the linear
             rows are then that point's velocity. Default: the frame's origin.
         reference: ``"world"`` (base axes at the point; Pinocchio LOCAL_WORLD_ALIGNED),
@@ -144,8 +154,7 @@ def jacobian(model, q, frame, point=None, reference: str = "world") -> np.ndarra
 
     Columns of joints that do not move the frame are zero.
     """
-    if reference not in _REFERENCES:
-        raise ValueError(f"reference must be one of {list(_REFERENCES)}, got {reference!r}")
+    check_reference(reference)
     qs, lead = _validate.state(model, q, "q")
     k = model.frame_index(frame)
     pt = np.zeros(3) if point is None else _validate.point(point, "point")
