@@ -9,6 +9,7 @@ mechanics: with τ = 0 and no friction, T + U is constant).
 
 from __future__ import annotations
 
+import os
 import re
 import sys
 
@@ -450,8 +451,12 @@ def test_fixed_step_integrators_match_mujoco_on_the_panda_urdf(example_urdf):
     # constraints off, timestep 1 ms) steps the same model with the same RK4 and, without
     # damping, the same semi-implicit Euler: the trajectories agree (measured with MuJoCo
     # 4.0.1: 1e-13 rad after 1 s; chaos amplifies rounding later).
-    mujoco = pytest.importorskip("mujoco")
-    import re
+    # The test extra installs MuJoCo; where CI (or ROBODYN_REQUIRE_ORACLES) is set a
+    # missing MuJoCo fails this oracle instead of skipping it.
+    if os.environ.get("CI") or os.environ.get("ROBODYN_REQUIRE_ORACLES"):
+        import mujoco
+    else:
+        mujoco = pytest.importorskip("mujoco")
 
     path = example_urdf("panda")
     text = re.sub(r"<(visual|collision)\b.*?</\1>", "", path.read_text(), flags=re.S)
@@ -482,4 +487,7 @@ def test_fixed_step_integrators_match_mujoco_on_the_panda_urdf(example_urdf):
             mujoco.mj_step(mj, data)
             qs[k] = data.qpos
         res = simulate(ours, None, steps * 1e-3, q0, method=method, dt=1e-3)
+        # The arm falls under gravity, not a trivial rest: joint 2 moves > 0.1 rad (measured
+        # 0.20 rad in the 0.2 s of JIT-disabled runs, 3.5 rad in 1 s).
+        assert np.ptp(qs[:, 1]) > 0.1
         np.testing.assert_allclose(res.q[1:], qs, rtol=0, atol=1e-9)
