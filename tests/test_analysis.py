@@ -81,8 +81,11 @@ def test_payload_adds_its_weight_and_inertia():
     np.testing.assert_allclose(extra_b[0], 2.0 * jac.T @ jac @ qdd[0], atol=1e-12)
     assert np.isclose(heavy.mass.sum(), model.mass.sum() + 2.0)
     assert tip.shape == (3,)
-    same = Payload(2.0).apply(model)
-    np.testing.assert_array_equal(same.packed, heavy.packed)
+    # One way to attach a load: the report's Payload goes through with_payload.
+    assert not hasattr(Payload, "apply")
+    traj = tj.sinusoid(np.array([0.3, 0.2]), 1.0, 0.5, 100)
+    via_report = torque_report(model, traj, payload=Payload(2.0))
+    np.testing.assert_array_equal(via_report.tau, torque_report(heavy, traj).tau)
     with pytest.raises(ValueError, match="fixed to the base"):
         with_payload(model, 1.0, frame="base")
     with pytest.raises(robodyn.ModelError, match="payload"):

@@ -14,21 +14,22 @@ __all__ = ["Payload", "with_payload"]
 
 @dataclass(frozen=True)
 class Payload:
-    """A load: ``mass`` (kg), ``com`` (3,) and ``inertia`` (3, 3) about its CoM in the
-    axes of ``frame`` (default a point mass at the tool centre point)."""
+    """A load, as a record: ``mass`` (kg), ``com`` (3,) and ``inertia`` (3, 3) about its
+    CoM in the axes of ``frame`` (default a point mass at the tool centre point).
+
+    ``torque_report(..., payload=)`` and the CLI take one; the model carrying it is
+    ``with_payload(model, p.mass, com=p.com, inertia=p.inertia, frame=p.frame)``
+    (:func:`with_payload` is the one way to attach a load).
+    """
 
     mass: float
     com: tuple = (0.0, 0.0, 0.0)
     inertia: object = None
     frame: object = "tool"
 
-    def apply(self, model: Model) -> Model:
-        """The model carrying this load (see :func:`with_payload`)."""
-        return with_payload(model, self.mass, self.com, self.inertia, self.frame)
-
 
 def with_payload(
-    model: Model, mass: float, com=(0.0, 0.0, 0.0), inertia=None, frame="tool"
+    model: Model, mass: float, *, com=(0.0, 0.0, 0.0), inertia=None, frame="tool"
 ) -> Model:
     """A new model carrying a load at ``frame``: a point mass or a rigid body.
 

@@ -17,7 +17,7 @@ from ..dynamics.friction import coulomb_torque
 from ..dynamics.rnea import inverse_dynamics, motor_torques
 from ..model import Model
 from ..motion.trajectory import Trajectory, check_limits
-from ..payload import Payload
+from ..payload import Payload, with_payload
 
 __all__ = ["TorqueReport", "torque_report"]
 
@@ -141,7 +141,9 @@ def torque_report(model: Model, trajectory: Trajectory, *, payload=None) -> Torq
     if payload is not None:
         if not isinstance(payload, Payload):
             payload = Payload(float(payload))
-        model = payload.apply(model)
+        model = with_payload(
+            model, payload.mass, com=payload.com, inertia=payload.inertia, frame=payload.frame
+        )
     check_limits(model, trajectory)
     q, qd, qdd = trajectory.q, trajectory.qd, trajectory.qdd
     zero = np.zeros_like(q)
