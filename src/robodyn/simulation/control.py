@@ -34,11 +34,13 @@ controls worse, which is the point of :func:`robodyn.tracking.compare_control`.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from ..dynamics import inverse_dynamics, mass_matrix
 from ..dynamics.friction import coulomb_torque, passive_torque
-from ..model import Actuator, Model
+from ..model import Model
 from ..motion.trajectory import Trajectory
 
 __all__ = [
@@ -59,18 +61,7 @@ _PROVIDER_METHODS = ("mass_matrix", "nonlinear_effects", "gravity_torque", "inve
 
 def _without_coulomb(model: Model) -> Model:
     """The same model with its Coulomb friction set to zero (everything else kept)."""
-    acts = [
-        Actuator(
-            gear_ratio=a.gear_ratio,
-            rotor_inertia=a.rotor_inertia,
-            viscous=a.viscous,
-            coulomb_pos=0.0,
-            coulomb_neg=0.0,
-            stiffness=a.stiffness,
-            rest=a.rest,
-        )
-        for a in model.actuators
-    ]
+    acts = [replace(a, coulomb_pos=0.0, coulomb_neg=0.0) for a in model.actuators]
     return model.replace(actuators=acts)
 
 
