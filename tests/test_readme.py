@@ -1,4 +1,6 @@
-"""The README's API tour runs as written (with a real Panda URDF for 'panda.urdf')."""
+"""The README's API tour runs as written (with a real Panda URDF for 'panda.urdf') and
+its numbers are right; the operation counts the README and docs/symbolic.md quote are
+the generated code's."""
 
 from __future__ import annotations
 
@@ -7,23 +9,125 @@ import pathlib
 import re
 
 import numpy as np
+import pytest
 
 import robodyn
 
-README = pathlib.Path(__file__).resolve().parents[1] / "README.md"
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
+SYMBOLIC_DOC = ROOT / "docs" / "symbolic.md"
+G0 = 9.80665  # standard gravity, m/s² (the tour's 15 g)
 
 
-def test_readme_tour_runs(example_urdf):
+@pytest.fixture(scope="module")
+def tour(example_urdf):
+    """The variables the README's first python block leaves behind."""
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
     assert blocks, "the README has no python example"
     code = blocks[0].replace('"panda.urdf"', repr(str(example_urdf("panda"))))
     scope: dict = {}
     exec(compile(code, str(README), "exec"), scope)  # the project's own README, not input
-    assert scope["poses"].shape == (100_000, 6, 4, 4)
-    assert scope["J"].shape == (6, 6) and scope["Jc"].shape == (6, 6, 6)
+    return scope
+
+
+def test_tour_states_lie_within_the_joint_limits(tour):
+    puma, q = tour["puma"], tour["q"]
+    assert q.shape == (100_000, puma.n)
+    assert np.all(q >= puma.q_min) and np.all(q <= puma.q_max)
+
+
+def test_tour_inverse_kinematics_reaches_all_100_targets(tour):
+    """Targets from poses inside the limits are all reachable: 100 of 100 succeed, and
+    the poses of the solutions (frame_pose) match the targets to 1e-9 m and rotation
+    matrices to 1e-9 (the solver's own tolerance is 1e-12)."""
+    puma, ik, tool = tour["puma"], tour["ik"], tour["tool"]
+    assert ik.q.shape == (100, puma.n)
+    assert int(np.count_nonzero(ik.success)) == 100, set(ik.reason)
+    reached = robodyn.frame_pose(puma, ik.q, "tool")
+    np.testing.assert_allclose(reached[:, :3, 3], tool[:100, :3, 3], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(reached[:, :3, :3], tool[:100, :3, :3], rtol=0, atol=1e-9)
+
+
+def test_tour_dynamics_round_trip_and_closed_forms(tour):
+    """forward_dynamics(inverse_dynamics(q̈)) = q̈; at rest Γ = B q̈ + G (docs/conventions.md:
+    friction is 0 at q̇ = 0, the PUMA has no springs); τ = Jᵀ F + G for the static
+    push (robodyn.static_torques' docstring)."""
+    puma, q0 = tour["puma"], tour["q"][0]
+    np.testing.assert_allclose(tour["qdd_back"], tour["qdd"], rtol=0, atol=1e-9)
     np.testing.assert_allclose(
-        robodyn.frame_pose(scope["pendulum"], np.zeros(1), "tool")[:3, 3], [0, 0, -1.0]
+        tour["tau"], tour["B"] @ tour["qdd"] + tour["rigid"][0], rtol=1e-12, atol=1e-12
     )
+    np.testing.assert_allclose(tour["C"], 0.0, atol=0)  # q̇ = 0
+    force = np.array([0, 0, -10.0, 0, 0, 0])
+    hold = tour["J"].T @ force + tour["rigid"][0]  # the push and the arm's weight
+    np.testing.assert_allclose(tour["hold"], hold, rtol=1e-12, atol=1e-12)
+    # The local Jacobian is the world one in the tool's axes: diag(Rᵀ, Rᵀ) J.
+    r = robodyn.frame_pose(puma, q0, "tool")[:3, :3]
+    rot = np.kron(np.eye(2), r.T)
+    np.testing.assert_allclose(tour["J_local"], rot @ tour["J"], rtol=0, atol=1e-12)
+    assert tour["poses"].shape == (100_000, 6, 4, 4) and tour["Jc"].shape == (6, 6, 6)
+
+
+def test_tour_report_numbers(tour):
+    """The 15 g ellipse: the planned acceleration peaks at 15 g, the tool follows the
+    planned path (IK to 1e-12, checked at 1e-9 m), the summary is the arrays' max / RMS,
+    and the 1 kg load adds its weight −J_pᵀ m g to the gravity term."""
+    puma, path, report = tour["puma"], tour["path"], tour["report"]
+    acc = np.linalg.norm(path.cartesian["acceleration"], axis=1)
+    assert acc.max() == pytest.approx(15 * G0, rel=1e-9)
+    traced = robodyn.frame_pose(puma, path.q, "tool")[:, :3, 3]
+    np.testing.assert_allclose(traced, path.cartesian["position"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(report.peak_torque, np.abs(report.tau).max(0), rtol=1e-15)
+    np.testing.assert_allclose(
+        report.rms_motor_torque, np.sqrt(np.mean(report.motor_tau**2, axis=0)), rtol=1e-12
+    )
+    bare = robodyn.torque_report(puma, path)
+    jac = robodyn.jacobian(puma, path.q, "tool")[:, :3]
+    weight = -np.einsum("sij,i->sj", jac, 1.0 * puma.gravity)
+    np.testing.assert_allclose(
+        report.terms["gravity"] - bare.terms["gravity"], weight, rtol=1e-10, atol=1e-10
+    )
+
+
+def test_tour_pendulum_closed_form(tour):
+    """The built pendulum: 1 kg at 0.5 m below a y hinge, G(θ) = m g l_c sin θ."""
+    pendulum = tour["pendulum"]
+    np.testing.assert_allclose(
+        robodyn.frame_pose(pendulum, np.zeros(1), "tool")[:3, 3], [0, 0, -1.0], atol=1e-15
+    )
+    theta = np.linspace(-3.0, 3.0, 13)[:, None]
+    zero = np.zeros_like(theta)
+    g = robodyn.inverse_dynamics(pendulum, theta, zero, zero)
+    np.testing.assert_allclose(g, 1.0 * 9.81 * 0.5 * np.sin(theta), rtol=1e-13, atol=1e-14)
+
+
+def _quoted_counts():
+    """(mul, add, func) as the README and docs/symbolic.md quote them for the PUMA 560."""
+    readme = re.search(
+        r"PUMA 560\s+inverse dynamics:\s+(\d+) multiplications,\s+(\d+) additions,\s+"
+        r"(\d+) sin/cos",
+        README.read_text(),
+    )
+    assert readme, "the README's op-count sentence moved: update this pattern"
+    doc = SYMBOLIC_DOC.read_text()
+    comment = re.search(r"\{'mul': (\d+), 'add': (\d+), 'func': (\d+)\}", doc)
+    row = re.search(
+        r"\| robodyn customized Newton-Euler \| (\d+) \| (\d+) \(\+ (\d+) sin/cos\)", doc
+    )
+    assert comment and row, "docs/symbolic.md's op counts moved: update these patterns"
+    return [tuple(int(x) for x in m.groups()) for m in (readme, comment, row)]
+
+
+def test_quoted_op_counts_are_the_generated_codes():
+    """The generated C code of the PUMA 560's numeric inverse dynamics (customized
+    Newton-Euler, no friction, as docs/symbolic.md states) counts exactly what the README
+    and docs/symbolic.md say, so they cannot drift."""
+    from robodyn import symbolic as rs
+
+    puma = robodyn.models.load("puma560")
+    ops = rs.generate(rs.newton_euler(puma, actuators=False), target="c").op_count
+    for quoted in _quoted_counts():
+        assert quoted == (ops["mul"], ops["add"], ops["func"])
 
 
 def test_docstring_examples_run():
