@@ -37,8 +37,8 @@ def test_drop_friction(puma, rng):
     np.testing.assert_allclose(_torques(simple, q, qd, qdd), want, atol=1e-11)
     err = compare(exact, simple, (q, qd, qdd))
     friction = model.viscous * qd + np.where(qd > 0, model.coulomb_pos, -model.coulomb_neg)
-    np.testing.assert_allclose(err.max, np.abs(friction).max(axis=0), rtol=1e-10)
-    np.testing.assert_allclose(err.rms, np.sqrt(np.mean(friction**2, axis=0)), rtol=1e-10)
+    np.testing.assert_allclose(err.max_error, np.abs(friction).max(axis=0), rtol=1e-10)
+    np.testing.assert_allclose(err.rms_error, np.sqrt(np.mean(friction**2, axis=0)), rtol=1e-10)
 
 
 def test_drop_light_bodies_and_small_inertias(puma, rng):
@@ -62,7 +62,7 @@ def test_drop_light_bodies_and_small_inertias(puma, rng):
         _torques(point, q, qd, qdd), robodyn.inverse_dynamics(numeric, q, qd, qdd), atol=1e-11
     )
     err = compare(exact, simple, (q, qd, qdd))
-    assert np.all(err.max > 0) and err.relative_max.max() < 0.5  # light: a small error
+    assert np.all(err.max_error > 0) and err.max_relative_error.max() < 0.5  # light: a small error
 
 
 def test_small_angle_on_the_lecture_arm():
@@ -83,7 +83,7 @@ def test_small_angle_on_the_lecture_arm():
         traj = robodyn.trajectory.sinusoid([amplitude, -amplitude], 0.5, 4.0, 100.0)
         errors[amplitude] = compare(model, simplify(lagrange(model), small_angle=True), traj)
         assert errors[amplitude].joint_names == model.joint_names
-    assert errors[0.05].relative_rms.max() < 0.01 < errors[0.5].relative_rms.max()
+    assert errors[0.05].rms_relative_error.max() < 0.01 < errors[0.5].rms_relative_error.max()
     assert "max err" in str(errors[0.5])
 
 
@@ -97,9 +97,13 @@ def test_compare_takes_models_results_and_callables(puma, rng):
     model, exact = puma
     q, qd, qdd = random_states(rng, model, 10)
     err = compare(model, exact, (q, qd, qdd))
-    assert err.max.max() < 1e-10  # the symbolic model is the numeric one
+    assert err.max_error.max() < 1e-10  # the symbolic model is the numeric one
     err = compare(exact, lambda q, qd, qdd: np.zeros_like(q), (q, qd, qdd))
-    np.testing.assert_allclose(err.max, err.exact_max)
+    np.testing.assert_allclose(err.max_error, err.peak_torque)
+    table = robodyn.lookup_table(model, 3)  # a provider: compared by its inverse_dynamics
+    err = compare(model, table, (q, qd, qdd))
+    want = np.abs(table.inverse_dynamics(q, qd, qdd) - robodyn.inverse_dynamics(model, q, qd, qdd))
+    np.testing.assert_allclose(err.max_error, want.max(axis=0), rtol=1e-12)
 
 
 @pytest.mark.parametrize(

@@ -158,42 +158,45 @@ def simplify(
 class TorqueError:
     """Torque error of a simplified model along a trajectory, per joint (N·m or N).
 
-    ``max`` and ``rms`` (n,): max |Γ_s − Γ| and its RMS over the samples;
-    ``exact_max``, ``exact_rms`` (n,): the exact torques' peak and RMS, for scale;
-    ``joint_names``. ``relative_max`` / ``relative_rms``: the errors over the exact
-    peak / RMS (nan where that is 0).
+    Named as every result (docs/conventions.md, "Results"): ``max_error`` and
+    ``rms_error`` (n,): max |Γ_s − Γ| and its RMS over the samples; ``peak_torque``,
+    ``rms_torque`` (n,): the exact torques' peak and RMS (as in ``TorqueReport``), for
+    scale; ``joint_names``. ``max_relative_error`` / ``rms_relative_error``: the errors
+    over the exact peak / RMS (nan where that is 0).
     """
 
-    max: np.ndarray
-    rms: np.ndarray
-    exact_max: np.ndarray
-    exact_rms: np.ndarray
+    max_error: np.ndarray
+    rms_error: np.ndarray
+    peak_torque: np.ndarray
+    rms_torque: np.ndarray
     joint_names: tuple[str, ...]
 
     @property
-    def relative_max(self) -> np.ndarray:
+    def max_relative_error(self) -> np.ndarray:
         """max error / exact peak, per joint."""
         with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(self.exact_max > 0, self.max / self.exact_max, np.nan)
+            return np.where(self.peak_torque > 0, self.max_error / self.peak_torque, np.nan)
 
     @property
-    def relative_rms(self) -> np.ndarray:
+    def rms_relative_error(self) -> np.ndarray:
         """RMS error / exact RMS, per joint."""
         with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(self.exact_rms > 0, self.rms / self.exact_rms, np.nan)
+            return np.where(self.rms_torque > 0, self.rms_error / self.rms_torque, np.nan)
 
     def __str__(self) -> str:
         rows = [f"{'joint':<12} {'max err':>11} {'rms err':>11} {'peak':>11} {'rms':>11}"]
         for k, name in enumerate(self.joint_names):
             rows.append(
-                f"{name:<12} {self.max[k]:11.4g} {self.rms[k]:11.4g} "
-                f"{self.exact_max[k]:11.4g} {self.exact_rms[k]:11.4g}"
+                f"{name:<12} {self.max_error[k]:11.4g} {self.rms_error[k]:11.4g} "
+                f"{self.peak_torque[k]:11.4g} {self.rms_torque[k]:11.4g}"
             )
         return "\n".join(rows)
 
 
 def _torque_function(x):
-    """Γ(q, q̇, q̈) of a Model (numeric, with actuators), a result, or a callable."""
+    """Γ(q, q̇, q̈) of a Model (numeric, with actuators), a symbolic result, a dynamics
+    provider (``inverse_dynamics`` method: a look-up table, a small-angle model), or a
+    callable."""
     from ..dynamics import inverse_dynamics
     from ..model import Model
     from .codegen import generate
@@ -202,9 +205,14 @@ def _torque_function(x):
         return lambda q, qd, qdd: inverse_dynamics(x, q, qd, qdd)
     if hasattr(x, "view") and hasattr(x, "method"):
         return generate(x, "python").compile()
+    if callable(getattr(x, "inverse_dynamics", None)):
+        return x.inverse_dynamics
     if callable(x):
         return x
-    raise ValueError(f"expected a Model, a symbolic result or a callable, got {type(x).__name__}")
+    raise ValueError(
+        "expected a Model, a symbolic result, a dynamics provider or a callable, got "
+        f"{type(x).__name__}"
+    )
 
 
 def compare(exact, simplified, trajectory) -> TorqueError:
@@ -212,7 +220,9 @@ def compare(exact, simplified, trajectory) -> TorqueError:
 
     Args:
         exact, simplified: symbolic results, Models (their numeric
-            ``inverse_dynamics``) or callables ``(q, qd, qdd) -> tau``.
+            ``inverse_dynamics``), dynamics providers (``robodyn.LookupTable``,
+            ``robodyn.small_angle``'s model) or callables ``(q, qd, qdd) -> tau``.
+            Exact first, as in ``dynamics_error(model, approx)``.
         trajectory: an object with ``q``, ``qd``, ``qdd`` (a ``robodyn.trajectory``
             trajectory) or a tuple ``(q, qd, qdd)`` of (N, n) arrays.
     """
@@ -227,9 +237,9 @@ def compare(exact, simplified, trajectory) -> TorqueError:
     names = getattr(getattr(exact, "model", exact), "joint_names", None)
     names = tuple(names) if names is not None else tuple(f"q{j + 1}" for j in range(q.shape[1]))
     return TorqueError(
-        max=np.abs(err).max(axis=0),
-        rms=np.sqrt(np.mean(err**2, axis=0)),
-        exact_max=np.abs(tau_e).max(axis=0),
-        exact_rms=np.sqrt(np.mean(tau_e**2, axis=0)),
+        max_error=np.abs(err).max(axis=0),
+        rms_error=np.sqrt(np.mean(err**2, axis=0)),
+        peak_torque=np.abs(tau_e).max(axis=0),
+        rms_torque=np.sqrt(np.mean(tau_e**2, axis=0)),
         joint_names=names,
     )
