@@ -1,0 +1,1 @@
+<!DOCTYPE r [<!ENTITY x "1">]><robot name="r"><link name="a"/></robot>
