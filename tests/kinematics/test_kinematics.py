@@ -144,8 +144,12 @@ def test_planar_3r_closed_form():
     s1, s12, s123 = np.sin(q[:, 0]), np.sin(q[:, 0] + q[:, 1]), np.sin(q.sum(axis=1))
     np.testing.assert_allclose(t[:, 0, 3], l1 * c1 + l2 * c12 + l3 * c123, rtol=0, atol=1e-12)
     np.testing.assert_allclose(t[:, 1, 3], l1 * s1 + l2 * s12 + l3 * s123, rtol=0, atol=1e-12)
-    phi = np.arctan2(t[:, 1, 0], t[:, 0, 0])
-    np.testing.assert_allclose(np.cos(phi - q.sum(axis=1)), 1.0, rtol=0, atol=1e-12)
+    # The tool's orientation Rz(θ1 + θ2 + θ3), compared as matrices (an angle through
+    # cos Δ ≈ 1 at 1e-12 would miss errors below 1.4e-6 rad).
+    rz = np.zeros((q.shape[0], 3, 3))
+    rz[:, 0, 0], rz[:, 0, 1], rz[:, 1, 0], rz[:, 1, 1] = c123, -s123, s123, c123
+    rz[:, 2, 2] = 1.0
+    np.testing.assert_allclose(t[:, :3, :3], rz, rtol=0, atol=1e-12)
 
 
 # --- the batch contract, over every kinematic function ----------------------------

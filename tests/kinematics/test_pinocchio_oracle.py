@@ -27,6 +27,7 @@ import pytest
 
 import robodyn
 from conftest import BATCH, JIT_DISABLED
+from robodyn._validate import PARALLEL_THRESHOLD
 
 pin = pytest.importorskip("pinocchio")
 
@@ -112,18 +113,32 @@ def case(request, example_urdf):
     return Case(model, pm, datas, q, pin_q, joint_ids, cols, point_frames, com_frames)
 
 
-def test_batch_size():
-    assert BATCH >= 100 or JIT_DISABLED
+@pytest.mark.skipif(JIT_DISABLED, reason="a parallel-size batch through plain Python")
+def test_parallel_batch_vs_pinocchio(case):
+    """The states repeated to a batch past PARALLEL_THRESHOLD (the prange kernels): body
+    poses and every link's pose still equal Pinocchio's oMi / oMf."""
+    reps = PARALLEL_THRESHOLD // BATCH + 1
+    q = np.tile(case.q, (reps, 1))
+    assert q.shape[0] >= PARALLEL_THRESHOLD
+    oMi = np.array([[d.oMi[j].homogeneous for j in case.joint_ids] for d in case.datas])
+    poses = robodyn.forward_kinematics(case.model, q)
+    np.testing.assert_allclose(poses, np.tile(oMi, (reps, 1, 1, 1)), rtol=0, atol=ATOL)
+    pm = case.pin_model
+    for name in case.model.frame_names:
+        fid = pm.getFrameId(name, pin.FrameType.BODY)
+        oMf = np.array([d.oMf[fid].homogeneous for d in case.datas])
+        pose = robodyn.frame_pose(case.model, q, name)
+        np.testing.assert_allclose(pose, np.tile(oMf, (reps, 1, 1)), rtol=0, atol=ATOL)
 
 
-def test_models_agree(case):
-    """The conversion is consistent: Pinocchio's own q -> (cos, sin) -> q round trip."""
-    for i, j in enumerate(case.joint_ids):
-        jm = case.pin_model.joints[j]
-        if jm.nq == 2:
-            a = jm.idx_q
-            angle = np.arctan2(case.pin_q[:, a + 1], case.pin_q[:, a])
-            np.testing.assert_allclose(np.cos(angle - case.q[:, i]), 1.0, atol=1e-12)
+def test_configuration_map_through_pinocchio(case):
+    """The test's q -> Pinocchio map, checked by Pinocchio itself: ``pin.difference``
+    from the neutral configuration gives back every robodyn joint value (a continuous
+    joint's (cos θ, sin θ) decodes to θ in (−π, π], where the states are drawn)."""
+    pm = case.pin_model
+    neutral = pin.neutral(pm)
+    back = np.array([pin.difference(pm, neutral, qs) for qs in case.pin_q])
+    np.testing.assert_allclose(back[:, case.cols], case.q, rtol=0, atol=1e-12)
 
 
 def test_forward_kinematics(case):
