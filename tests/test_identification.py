@@ -72,7 +72,9 @@ def test_regressor_times_parameters_is_inverse_dynamics(name, rng):
     y0 = regressor(model, q, qd, qdd, actuators=False)
     np.testing.assert_array_equal(y0, y[..., : 10 * model.n])
     tau0 = robodyn.inverse_dynamics(model, q, qd, qdd, actuators=False)
-    np.testing.assert_allclose(y0 @ parameters(model, False), tau0, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(
+        y0 @ parameters(model, actuators=False), tau0, rtol=1e-10, atol=1e-10
+    )
 
 
 @pytest.mark.parametrize("tree", [False, True])
@@ -141,7 +143,7 @@ def test_parameters_of_the_2r_arm_closed_form():
     pi = parameters(arm, actuators=False)
     expect = [m1, m1 * lc1, 0.0, 0.0, 0.0, 0.0, i1 + m1 * lc1**2, 0.0, 0.0, i1 + m1 * lc1**2]
     np.testing.assert_allclose(pi[:10], expect, rtol=1e-14, atol=1e-15)
-    assert parameter_count(arm) == 28 and parameter_count(arm, False) == 20
+    assert parameter_count(arm) == 28 and parameter_count(arm, actuators=False) == 20
 
 
 @pytest.mark.parametrize("name", [*ROBOTS, "random"])
@@ -181,7 +183,7 @@ def test_with_parameters_sets_what_it_is_given():
     assert m.armature[2] == pytest.approx(0.3, rel=1e-15)
     assert m.rotor_inertia[2] == pytest.approx(0.3 / model.gear_ratio[2] ** 2, rel=1e-15)
     assert (m.viscous[2], m.coulomb_pos[2], m.coulomb_neg[2]) == (0.4, 0.5, 0.6)
-    rigid = with_parameters(model, parameters(model, False), actuators=False)
+    rigid = with_parameters(model, parameters(model, actuators=False), actuators=False)
     np.testing.assert_array_equal(rigid.rotor_inertia, model.rotor_inertia)
 
 
@@ -276,11 +278,11 @@ COUNTS = {"planar_2r": (6, 13), "puma560": (36, 58), "panda": (43, 69)}
 @pytest.mark.parametrize("actuators", [False, True])
 def test_base_parameter_counts(name, actuators, rng):
     model = models.load(name)
-    base = base_parameters(model, actuators)
+    base = base_parameters(model, actuators=actuators)
     assert base.count == COUNTS[name][actuators]
     assert base.count == _torque_rank(model, actuators, rng)
     assert len(base.names) == len(base.groupings) == base.count
-    assert base.matrix.shape == (base.count, parameter_count(model, actuators))
+    assert base.matrix.shape == (base.count, parameter_count(model, actuators=actuators))
 
 
 @pytest.mark.parametrize("name", [*ROBOTS, "planar_2r", "tree"])

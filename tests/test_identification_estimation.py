@@ -141,7 +141,7 @@ def test_excitation_is_better_conditioned_than_random_trajectories(puma):
     model, base, exc = puma
     tr = exc.trajectory
     assert exc.condition_number == pytest.approx(
-        regressor_condition(model, tr.q, tr.qd, tr.qdd, base), rel=1e-12
+        regressor_condition(model, tr.q, tr.qd, tr.qdd, base=base), rel=1e-12
     )
     random = []
     for seed in range(7):
@@ -149,7 +149,7 @@ def test_excitation_is_better_conditioned_than_random_trajectories(puma):
         assert np.all(np.abs(r.qd) <= VEL) and np.all(np.abs(r.qdd) <= ACC)
         assert np.all(r.q >= model.q_min) and np.all(r.q <= model.q_max)
         assert r.q.shape == tr.q.shape
-        random.append(regressor_condition(model, r.q, r.qd, r.qdd, base))
+        random.append(regressor_condition(model, r.q, r.qd, r.qdd, base=base))
     assert 5 * exc.condition_number <= np.median(random)
     per_joint = [
         excitation_trajectory(
@@ -245,6 +245,28 @@ def test_identify_ordinary_least_squares_is_exact_without_noise(puma):
     assert result.names == base.names
 
 
+def test_identify_in_a_given_gravity(puma):
+    """gravity= (issue 12): torques measured under another gravity identify the same β
+    when identify is told that gravity, and fail to without it."""
+    model, base, exc = puma
+    tr = exc.trajectory
+    tilted = np.array([1.2, -0.5, -9.6])  # m/s², base frame (a tilted mounting)
+    tau = robodyn.inverse_dynamics(model, tr.q, tr.qd, tr.qdd, gravity=tilted)
+    # A tilted gravity makes more groupings identifiable than the fixture's vertical one,
+    # so the base is computed in it (identify's default).
+    result = identify(model, tr.q, tr.qd, tr.qdd, tau, gravity=tilted)
+    assert result.base.count > base.count
+    truth = result.base.from_standard(parameters(model))
+    scale = np.abs(truth).max()
+    np.testing.assert_allclose(result.values, truth, rtol=1e-7, atol=1e-9 * scale)
+    assert np.abs(result.residual).max() < 1e-8 * np.abs(tau).max()
+    with pytest.warns(IdentificationWarning, match="not positive definite"):
+        wrong = identify(model, tr.q, tr.qd, tr.qdd, tau, base=base)
+    assert np.abs(wrong.residual).max() > 1e-3 * np.abs(tau).max()
+    with pytest.raises(ValueError, match="gravity must be None"):
+        identify(model, tr.q, tr.qd, tr.qdd, tau, gravity=True, base=base)
+
+
 def test_identify_with_given_weights_and_batches(puma, rng):
     model, base, exc = puma
     tr = exc.trajectory
@@ -274,7 +296,9 @@ def test_identify_flags_a_mass_matrix_that_is_not_positive_definite(puma):
     assert not result.positive_definite and result.min_mass_eigenvalue < 0
     # The eigenvalues of B(q) from the true base parameters are those of mass_matrix.
     q = tr.q[:: max(1, tr.q.shape[0] // 5)]
-    eig = mass_matrix_eigenvalues(model, base, base.from_standard(parameters(model)), q)
+    eig = mass_matrix_eigenvalues(
+        model, q, base=base, values=base.from_standard(parameters(model))
+    )
     ref = np.linalg.eigvalsh(robodyn.mass_matrix(model, q))
     np.testing.assert_allclose(eig, ref, rtol=1e-9)
 

@@ -116,7 +116,7 @@ def _random_states(model: Model, count: int, rng: np.random.Generator):
 def _priority(model: Model, actuators: bool) -> list[int]:
     order = [10 * j + k for j in range(model.n) for k in _BODY_PRIORITY]
     if actuators:
-        order += list(range(10 * model.n, parameter_count(model, True)))
+        order += list(range(10 * model.n, parameter_count(model, actuators=True)))
     return order
 
 
@@ -139,8 +139,8 @@ def _groupings(names, kept, dependent, k) -> tuple[str, ...]:
 
 def base_parameters(
     model: Model,
-    actuators: bool = True,
     *,
+    actuators: bool = True,
     samples: int | None = None,
     tol: float = 1e-8,
     seed: int = 0,
@@ -154,7 +154,7 @@ def base_parameters(
         tol: rank tolerance relative to the largest column norm of the stacked regressor.
         seed: seed of the random states (the result is deterministic).
     """
-    p = parameter_count(model, actuators)
+    p = parameter_count(model, actuators=actuators)
     n = model.n
     if samples is None:
         samples = max(64, math.ceil(4 * p / n))
@@ -207,7 +207,7 @@ def base_parameters(
     matrix = np.zeros((rank, p))
     matrix[np.arange(rank), independent] = 1.0
     matrix[:, dependent] = kmat
-    names = parameter_names(model, actuators)
+    names = parameter_names(model, actuators=actuators)
     return BaseParameters(
         count=rank,
         names=tuple(names[k] for k in independent),

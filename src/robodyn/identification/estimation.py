@@ -43,6 +43,7 @@ import numpy as np
 import scipy.optimize
 
 from .. import _validate
+from ..dynamics.rnea import gravity_vector
 from ..model import Model
 from .base import BaseParameters, base_parameters
 from .linear_model import parameter_count, parameters, regressor, spring_torque
@@ -104,12 +105,20 @@ class Identification:
         return self.base.regressor(y) @ self.values + spring_torque(self.model, q)
 
 
-def mass_matrix_eigenvalues(model: Model, base: BaseParameters, values, q) -> np.ndarray:
+def mass_matrix_eigenvalues(model: Model, q, *, base: BaseParameters, values) -> np.ndarray:
     """Eigenvalues ``(..., n)`` (ascending) of B(q) built from base parameters β.
 
     Column k of B(q) is Y_b(q, 0, e_k) β with gravity off (friction is zero at rest),
     armature included when ``base.actuators``.
+
+    Args:
+        model: the robot ``base`` belongs to.
+        q: joint positions ``(n,)`` or ``(..., n)`` (rad, m).
+        base: the :class:`BaseParameters` the values are of.
+        values: β ``(base.count,)``, e.g. :attr:`Identification.values`.
     """
+    if not isinstance(base, BaseParameters):
+        raise ValueError(f"base must be a BaseParameters, got {type(base).__name__}")
     qs, lead = _validate.state(model, q, "q")
     beta = np.asarray(values, dtype=np.float64)
     if beta.shape != (base.count,):
@@ -175,8 +184,9 @@ def identify(
     qd,
     qdd,
     tau,
-    weights=None,
     *,
+    weights=None,
+    gravity=None,
     base: BaseParameters | None = None,
     actuators: bool = True,
     physical: bool = False,
@@ -194,8 +204,12 @@ def identify(
         weights: None (ordinary least squares), ``"joint"`` (one noise level per joint,
             estimated; see the module docstring) or an array broadcastable to τ's shape
             of positive weights multiplying each equation.
+        gravity: ``(3,)`` gravity in the base frame during the measurements (m/s²);
+            ``None``: ``model.gravity``. The default ``base`` is computed in it too;
+            a given ``base`` must come from a model with the same gravity direction
+            (which groupings are identifiable depends on it).
         base: the base parameters to identify (default ``base_parameters(model,
-            actuators)``).
+            actuators=actuators)``).
         actuators: identify armature and friction too (when ``base`` is not given).
         physical: also fit physically consistent standard parameters (slower).
         check_samples: at most this many samples (evenly spread over the data) where
@@ -207,12 +221,14 @@ def identify(
     (qs, qds, qdds, ts), lead = _validate.states(
         model, (q, "q"), (qd, "qd"), (qdd, "qdd"), (tau, "tau")
     )
+    if gravity is not None:
+        model = model.replace(gravity=gravity_vector(model, gravity))
     if base is None:
-        base = base_parameters(model, actuators)
+        base = base_parameters(model, actuators=actuators)
     elif not isinstance(base, BaseParameters):
         raise ValueError(f"base must be a BaseParameters, got {type(base).__name__}")
     elif (
-        base.matrix.shape[1] != parameter_count(model, base.actuators)
+        base.matrix.shape[1] != parameter_count(model, actuators=base.actuators)
         or base.model_name != model.name
     ):
         raise ValueError(
@@ -270,7 +286,7 @@ def identify(
         rel = np.where(beta != 0, std / np.abs(beta), np.inf)
     residual = ts - (a @ beta).reshape(ts.shape) - spring_torque(model, qs)
     pick = np.unique(np.linspace(0, qs.shape[0] - 1, min(check_samples, qs.shape[0])).round())
-    eig = mass_matrix_eigenvalues(model, base, beta, qs[pick.astype(np.int64)])
+    eig = mass_matrix_eigenvalues(model, qs[pick.astype(np.int64)], base=base, values=beta)
     lam = float(eig[:, 0].min())
     if not lam > 0:
         warnings.warn(
@@ -341,7 +357,7 @@ def _physical(model, base, a, b, max_nfev=200):
     """Physically consistent π minimising |a B π − b|² (+ a small prior pull)."""
     n = model.n
     nb = 10 * n
-    prior = parameters(model, base.actuators)
+    prior = parameters(model, actuators=base.actuators)
     x0 = []
     for k in range(n):
         j = _pseudo_inertia(prior[10 * k : 10 * k + 10])

@@ -97,7 +97,7 @@ def fourier_trajectory(a, b, offset, frequency: float, duration: float, rate: fl
 
 
 def regressor_condition(
-    model: Model, q, qd, qdd, base: BaseParameters | None = None, scaled: bool = True
+    model: Model, q, qd, qdd, *, base: BaseParameters | None = None, scaled: bool = True
 ) -> float:
     """cond(W) = σ_max / σ_min of the base regressor W stacked over the samples ``(N, n)``.
 
@@ -196,7 +196,7 @@ def excitation_trajectory(
     if base is None:
         base = base_parameters(model)
     elif (
-        base.matrix.shape[1] != parameter_count(model, base.actuators)
+        base.matrix.shape[1] != parameter_count(model, actuators=base.actuators)
         or base.model_name != model.name
     ):
         raise ValueError(f"base (of model {base.model_name!r}) does not belong to {model.name!r}")
@@ -279,9 +279,11 @@ def excitation_trajectory(
         b=b,
         offset=off,
         frequency=float(frequency),
-        condition_number=regressor_condition(model, traj.q, traj.qd, traj.qdd, base, scaled),
+        condition_number=regressor_condition(
+            model, traj.q, traj.qd, traj.qdd, base=base, scaled=scaled
+        ),
         initial_condition_number=regressor_condition(
-            model, start.q, start.qd, start.qdd, base, scaled
+            model, start.q, start.qd, start.qdd, base=base, scaled=scaled
         ),
         iterations=done,
     )

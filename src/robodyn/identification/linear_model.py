@@ -176,12 +176,12 @@ def _regressor_batch(pk, q, qd, qdd, g, use_act, out, nchunks):
             regressor_sample(pk, q[s], qd[s], qdd[s], g, use_act, out[s], r, p, v, a)
 
 
-def parameter_count(model: Model, actuators: bool = True) -> int:
+def parameter_count(model: Model, *, actuators: bool = True) -> int:
     """p: the length of π, 10 n (rigid bodies) or 14 n (with actuators)."""
     return (_NB + (_NA if actuators else 0)) * model.n
 
 
-def regressor(model: Model, q, qd, qdd, gravity=None, actuators: bool = True) -> np.ndarray:
+def regressor(model: Model, q, qd, qdd, *, gravity=None, actuators: bool = True) -> np.ndarray:
     """The regressor Y ``(..., n, p)``: Γ = Y π (+ the known spring torque).
 
     Args:
@@ -201,7 +201,7 @@ def regressor(model: Model, q, qd, qdd, gravity=None, actuators: bool = True) ->
     (qs, qds, qdds), lead = _validate.states(model, (q, "q"), (qd, "qd"), (qdd, "qdd"))
     g = gravity_vector(model, gravity)
     count = qs.shape[0]
-    out = np.empty((count, model.n, parameter_count(model, actuators)))
+    out = np.empty((count, model.n, parameter_count(model, actuators=actuators)))
     _regressor_batch(count, model.packed, qs, qds, qdds, g, bool(actuators), out)
     return out.reshape((*lead, model.n, out.shape[-1]))
 
@@ -212,7 +212,7 @@ def spring_torque(model: Model, q) -> np.ndarray:
     return (model.stiffness * (qs - model.rest)).reshape((*lead, model.n))
 
 
-def parameter_names(model: Model, actuators: bool = True) -> tuple[str, ...]:
+def parameter_names(model: Model, *, actuators: bool = True) -> tuple[str, ...]:
     """Names of the entries of π, e.g. ``"m3"``, ``"MX3"``, ``"XX3"``, ``"Fv2"``.
 
     A name is the parameter (:data:`BODY_PARAMETERS`, :data:`ACTUATOR_PARAMETERS`)
@@ -229,7 +229,7 @@ def parameter_names(model: Model, actuators: bool = True) -> tuple[str, ...]:
     return tuple(names)
 
 
-def parameters(model: Model, actuators: bool = True) -> np.ndarray:
+def parameters(model: Model, *, actuators: bool = True) -> np.ndarray:
     """π ``(p,)`` of a model, in :func:`parameter_names` order (SI units).
 
     Per body: m (kg), m·c (kg·m, body frame), the inertia about the body-frame origin
@@ -237,7 +237,7 @@ def parameters(model: Model, actuators: bool = True) -> np.ndarray:
     per actuator: armature N² I_m (kg·m²), F_v (N·m·s/rad), F_s+, F_s− (N·m).
     """
     n = model.n
-    pi = np.empty(parameter_count(model, actuators))
+    pi = np.empty(parameter_count(model, actuators=actuators))
     for j in range(n):
         m = model.mass[j]
         c = model.com[j]
@@ -263,7 +263,7 @@ def parameters(model: Model, actuators: bool = True) -> np.ndarray:
     return pi
 
 
-def with_parameters(model: Model, pi, actuators: bool = True) -> Model:
+def with_parameters(model: Model, pi, *, actuators: bool = True) -> Model:
     """A copy of ``model`` whose bodies (and actuators) take the parameters π ``(p,)``.
 
     Inverse of :func:`parameters`: per body the mass is m, the CoM c = (m c) / m and
@@ -280,7 +280,7 @@ def with_parameters(model: Model, pi, actuators: bool = True) -> Model:
     negative.
     """
     n = model.n
-    want = parameter_count(model, actuators)
+    want = parameter_count(model, actuators=actuators)
     x = np.asarray(pi, dtype=np.float64)
     if x.shape != (want,):
         raise ValueError(
