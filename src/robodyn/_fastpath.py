@@ -12,9 +12,12 @@ from __future__ import annotations
 
 import numpy as np
 from numba import config, njit, types
-from numba.core.typing.typeof import typeof_impl
 
 JIT_DISABLED = bool(config.DISABLE_JIT)
+# The fast paths' callers test ``type(x) is NDARRAY``: Numba types an ndarray subclass
+# by its data alone (a np.ma.MaskedArray once a plain array of its kind has been seen),
+# so a mask would be ignored silently. ~15 ns an argument.
+NDARRAY = np.ndarray
 VECTOR = types.float64[::1]
 MATRIX = types.float64[:, ::1]
 PACKED = types.Array(types.float64, 2, "C", readonly=True)  # Model.packed
@@ -37,12 +40,3 @@ def vector_ok(a, n):
         if not abs(a[j]) <= STATE_BOUND:
             return False
     return True
-
-
-@typeof_impl.register(np.ma.MaskedArray)
-def _typeof_masked(val, c):
-    """A masked array is no plain array to a kernel: Numba's typeof would raise its own
-    ``NumbaTypeError`` past the fast paths' ``except TypeError``. Typed as an object,
-    it fails the explicit signatures with a ``TypeError``, so the validating path runs
-    and refuses it by name (``robodyn._validate.state``)."""
-    return None

@@ -24,7 +24,7 @@ from numba import njit, prange, types
 
 from .. import _validate
 from .._batch import batch_kernel
-from .._fastpath import GRAVITY, JIT_DISABLED, PACKED, VECTOR, vector_ok
+from .._fastpath import GRAVITY, JIT_DISABLED, NDARRAY, PACKED, VECTOR, vector_ok
 from .._layout import AXIS, COM, INERTIA, KIND, MASS, PARENT
 from ..kinematics._kernels import body_poses
 from ._actuators import armature, passive_torque
@@ -426,7 +426,14 @@ def forward_dynamics(
     Returns:
         ``(..., n)`` joint accelerations q̈ (rad/s², m/s²).
     """
-    if f_ext is None and gravity is None and not JIT_DISABLED:
+    if (
+        f_ext is None
+        and gravity is None
+        and type(q) is NDARRAY
+        and type(qd) is NDARRAY
+        and type(tau) is NDARRAY
+        and not JIT_DISABLED
+    ):
         try:
             qdd, ok = _forward_dynamics_one(
                 model.packed, q, qd, tau, model.gravity, bool(actuators)
@@ -472,10 +479,11 @@ def _failure(model, status, lead, actuators: bool) -> ValueError:
     arm = model.armature
     dead = [x for x in model.massless_joints if not (actuators and arm[model.joint_index(x)] > 0)]
     if dead:
+        which = ("joint " if len(dead) == 1 else "joints ") + ", ".join(map(repr, dead))
         return ValueError(
-            "forward_dynamics: B(q) is singular: joints "
-            + ", ".join(repr(x) for x in dead)
-            + " move no mass and have no rotor inertia"
+            f"forward_dynamics: B(q) is singular: {which} "
+            + ("moves no mass and has" if len(dead) == 1 else "move no mass and have")
+            + " no rotor inertia"
             + ("" if actuators else " (actuators=False)")
             + "; give them rotor inertia or mass, or lock them (Model.massless_joints)"
         )

@@ -19,7 +19,7 @@ from numba import njit, prange, types
 
 from .. import _validate
 from .._batch import batch_kernel
-from .._fastpath import JIT_DISABLED, MATRIX, PACKED, VECTOR, vector_ok
+from .._fastpath import JIT_DISABLED, MATRIX, NDARRAY, PACKED, VECTOR, vector_ok
 from .._layout import AXIS, COM, INERTIA, KIND, MASS, PARENT
 from ..kinematics._kernels import joint_local
 from ._actuators import armature
@@ -230,7 +230,7 @@ def mass_matrix(model, q, *, actuators: bool = True) -> np.ndarray:
         ``½ q̇ᵀ B q̇`` (``robodyn.dynamics.energy.kinetic_energy``). Entries of two joints
         on different branches of a tree are 0.
     """
-    if not JIT_DISABLED:
+    if type(q) is NDARRAY and not JIT_DISABLED:  # NDARRAY: see robodyn._fastpath
         try:
             b, ok = _mass_matrix_one(model.packed, q, bool(actuators))
         except TypeError:  # not a contiguous float64 vector: the general path

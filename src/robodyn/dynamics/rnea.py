@@ -17,7 +17,7 @@ from numba import njit, prange, types
 
 from .. import _validate
 from .._batch import batch_kernel
-from .._fastpath import GRAVITY, JIT_DISABLED, PACKED, VECTOR, vector_ok
+from .._fastpath import GRAVITY, JIT_DISABLED, NDARRAY, PACKED, VECTOR, vector_ok
 from .._layout import AXIS, COM, INERTIA, KIND, MASS, PARENT
 from ..kinematics.jacobians import check_reference
 from ._actuators import armature, passive_torque
@@ -268,7 +268,14 @@ def inverse_dynamics(
             F_v q̇, Coulomb friction (+F_s+ for q̇ > 0, −F_s− for q̇ < 0, 0 at rest) and
             the joint spring K (q − q_rest).
     """
-    if f_ext is None and gravity is None and not JIT_DISABLED:
+    if (
+        f_ext is None
+        and gravity is None
+        and type(q) is NDARRAY  # not a subclass (a masked array): see robodyn._fastpath
+        and type(qd) is NDARRAY
+        and type(qdd) is NDARRAY
+        and not JIT_DISABLED
+    ):
         try:
             tau, ok = _rnea_one(model.packed, q, qd, qdd, model.gravity, bool(actuators))
         except TypeError:  # not three contiguous float64 vectors: the general path
