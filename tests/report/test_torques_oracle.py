@@ -146,6 +146,8 @@ def test_summary_against_numpy_on_the_report_arrays(case):
         "peak_speed": np.max(np.abs(qd), axis=0),
         "peak_motor_speed": np.max(np.abs(n_ratio * qd), axis=0),
         "peak_power": np.max(np.abs(tau * qd), axis=0),
+        # The joint motion is at rest at both ends, where the trapezoid equals a rectangle
+        # rule; the ellipse (power non-zero at the ends) tells them apart.
         "energy": _trapezoid(np.abs(tau * qd), t),
         # ur5_robot.urdf: effort 150, 150, 150, 28, 28, 28 N m; velocity 3.15 x 3, 3.2 x 3.
         "torque_utilisation": np.max(np.abs(tau), axis=0) / [150, 150, 150, 28, 28, 28],
