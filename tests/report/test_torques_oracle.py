@@ -13,6 +13,8 @@ Pinocchio 4.1's ``buildModelFromUrdf``, with drives added on robodyn's side:
 and the per-joint summary against NumPy on the report's own arrays, with the formulas of
 the TorqueReport docstring: peak max |x|, RMS sqrt(mean x²) over the samples, power
 |Γ q̇|, energy ∫ |Γ q̇| dt by the trapezoidal rule, utilisation peak / the URDF limit.
+The main job on the PUMA 560 is checked against the Robotics Toolbox in
+test_main_job_oracle.py.
 """
 
 from __future__ import annotations
@@ -156,24 +158,3 @@ def test_summary_against_numpy_on_the_report_arrays(case):
     for name, want in expected.items():
         np.testing.assert_allclose(getattr(r, name), want, rtol=1e-12, atol=0, err_msg=name)
     assert np.all(r.energy > 0) and np.all(r.peak_power > 0)
-
-
-def test_the_main_job_numbers_against_numpy():
-    """``robodyn report puma560 --trajectory ellipse --accel 15g --payload 1kg``: the
-    summary from its own arrays, and the path's peak acceleration 15 g (g = 9.80665)."""
-    from robodyn.motion import cartesian
-
-    puma = robodyn.models.load("puma560")
-    path = cartesian.ellipse(puma, peak_acceleration=15 * 9.80665)
-    r = robodyn.torque_report(puma, path, payload=1.0)
-    acc = np.linalg.norm(path.cartesian["acceleration"], axis=1)
-    assert acc.max() == pytest.approx(15 * 9.80665, rel=1e-9)
-    np.testing.assert_allclose(r.peak_torque, np.abs(r.tau).max(0), rtol=1e-15)
-    np.testing.assert_allclose(r.rms_motor_torque, np.sqrt(np.mean(r.motor_tau**2, 0)), rtol=1e-12)
-    np.testing.assert_allclose(r.energy, _trapezoid(np.abs(r.tau * r.qd), r.t), rtol=1e-12)
-    np.testing.assert_allclose(r.peak_power, np.abs(r.tau * r.qd).max(0), rtol=1e-15)
-    # The 1 kg adds its weight: the gravity term differs from the bare robot's by −Jᵀ m g.
-    bare = robodyn.torque_report(puma, path)
-    jac = robodyn.jacobian(puma, path.q, "tool")[:, :3]  # (N, 3, 6), base axes
-    extra = -np.einsum("sij,i->sj", jac, 1.0 * puma.gravity)
-    close(r.terms["gravity"] - bare.terms["gravity"], extra, rtol=1e-10, scale=1e-10)
