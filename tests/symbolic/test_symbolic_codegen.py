@@ -71,15 +71,13 @@ def test_lagrange_code_computes_tau_b_and_g(target):
         code.compile()(q, qd, qdd), robodyn.inverse_dynamics(model, q, qd, qdd), atol=1e-12
     )
     np.testing.assert_allclose(code.compile("B")(q), robodyn.mass_matrix(model, q), atol=1e-12)
-    np.testing.assert_allclose(
-        code.compile("G")(q), robodyn.gravity_torque(model, q), atol=1e-12
-    )
+    np.testing.assert_allclose(code.compile("G")(q), robodyn.gravity_torque(model, q), atol=1e-12)
     assert code.compile("B")(q[0]).shape == (4, 4)
 
 
 def test_symbolic_parameters_become_named_constants():
     model = robodyn.models.load("planar_2r")
-    result = lagrange(model, "symbolic")
+    result = lagrange(model, parameters="symbolic")
     code = generate(result)
     assert re.search(r"^m2 = 1\.5$", code.source, re.M)
     assert code.parameters["g"] == 9.81

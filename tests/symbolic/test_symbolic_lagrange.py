@@ -23,7 +23,7 @@ def _symbols(*names):
 
 @pytest.fixture(scope="module")
 def planar_2r():
-    return lagrange(robodyn.models.load("planar_2r"), "symbolic", actuators=False)
+    return lagrange(robodyn.models.load("planar_2r"), parameters="symbolic", actuators=False)
 
 
 def test_planar_2r_reproduces_the_lecture_closed_forms(planar_2r):
@@ -75,7 +75,7 @@ def test_planar_2r_torques_have_the_correct_velocity_terms(planar_2r):
 
 
 def test_cartesian_2link_matches_lecture_001():
-    r = lagrange(robodyn.models.load("cartesian_2link"), "symbolic")
+    r = lagrange(robodyn.models.load("cartesian_2link"), parameters="symbolic")
     m1, m2, g0 = _symbols("m1", "m2", "g")
     assert r.Jp[0] == sp.Matrix([[0, 0], [0, 0], [1, 0]])
     assert r.Jp[1] == sp.Matrix([[0, 1], [0, 0], [1, 0]])
@@ -91,7 +91,7 @@ def test_cartesian_2link_matches_lecture_001():
 
 @pytest.mark.parametrize("name", ["planar_2r", "planar_3r"])
 def test_bdot_minus_2c_is_skew_symmetric_symbolically(name):
-    r = lagrange(robodyn.models.load(name), "symbolic", actuators=False)
+    r = lagrange(robodyn.models.load(name), parameters="symbolic", actuators=False)
     n = r.B.rows
     bdot = sum((r.B.diff(r.q[k]) * r.qd[k] for k in range(n)), sp.zeros(n, n))
     s = bdot - 2 * r.C
@@ -133,10 +133,10 @@ def test_actuator_terms_enter_b_f_k_and_u(rng):
     from symbolic_chains import rational_chain
 
     model = rational_chain(rng, 2, prismatic=0.0, actuators=True)
-    r = lagrange(model, ["actuators"])
+    r = lagrange(model, parameters=["actuators"])
     view = r.view
     ia = [sp.Symbol(f"Ia{j + 1}", real=True) for j in range(2)]
-    bare = lagrange(model, ["actuators"], actuators=False)
+    bare = lagrange(model, parameters=["actuators"], actuators=False)
     assert equivalent(r.B - bare.B, sp.diag(*ia)).equal
     fv1 = sp.Symbol("Fv1", real=True)
     assert r.F[0].coeff(view.qd[0]) == fv1
@@ -149,19 +149,19 @@ def test_actuator_terms_enter_b_f_k_and_u(rng):
 
 def test_symbolic_model_names_and_subsets():
     model = robodyn.models.load("planar_2r")
-    view = symbolic_model(model, "symbolic")
+    view = symbolic_model(model, parameters="symbolic")
     names = {s.name for s in view.parameters}
     assert {"m1", "m2", "lc1", "lc2", "l1", "Izz1_c", "Izz2_c", "g"} <= names
     assert view.com[0][0] == sp.Symbol("lc1", real=True)
     assert view.gravity[1] == -sp.Symbol("g", real=True)
-    sub = symbolic_model(model, ["m1", "gravity"])
+    sub = symbolic_model(model, parameters=["m1", "gravity"])
     assert {s.name for s in sub.parameters} == {"m1", "g"}
     assert sub.mass[1] == sp.Rational(3, 2)
     with pytest.raises(ValueError, match="unknown parameter 'm9'"):
-        symbolic_model(model, ["m9"])
-    general = symbolic_model(model, "symbolic", keep_zeros=True)
+        symbolic_model(model, parameters=["m9"])
+    general = symbolic_model(model, parameters="symbolic", keep_zeros=True)
     assert {"Ixx1_c", "Ixy1_c", "cy1", "l1y", "gx"} <= {s.name for s in general.parameters}
-    puma = symbolic_model(robodyn.models.load("puma560"), "symbolic")
+    puma = symbolic_model(robodyn.models.load("puma560"), parameters="symbolic")
     assert {"Ia1", "Fv1", "Fsp1", "Fsn1", "cx2", "l0"} <= {s.name for s in puma.parameters}
     latex = {s.name: t for s, t in general.latex_names.items()}
     assert latex["Izz1_c"] == "I_{c1,zz}" and latex["cy1"] == "c_{1y}"

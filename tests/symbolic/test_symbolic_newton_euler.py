@@ -42,7 +42,9 @@ def _assert_exactly_equal(a, b):
 @pytest.mark.parametrize("parameters", ["symbolic", "numeric"])
 def test_newton_euler_equals_lagrange_exactly_on_the_lecture_robots(name, parameters):
     model = robodyn.models.load(name)
-    _assert_exactly_equal(lagrange(model, parameters), newton_euler(model, parameters))
+    _assert_exactly_equal(
+        lagrange(model, parameters=parameters), newton_euler(model, parameters=parameters)
+    )
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -63,7 +65,8 @@ def test_newton_euler_equals_lagrange_exactly_on_the_puma_and_with_symbolic_actu
     _assert_exactly_equal(lagrange(puma), newton_euler(puma))  # friction, armature on
     chain = rational_chain(np.random.default_rng(7), 3, actuators=True)
     _assert_exactly_equal(
-        lagrange(chain, ["actuators", "mass"]), newton_euler(chain, ["actuators", "mass"])
+        lagrange(chain, parameters=["actuators", "mass"]),
+        newton_euler(chain, parameters=["actuators", "mass"]),
     )
 
 
@@ -119,7 +122,7 @@ def test_puma560_op_count_beats_the_published_figures(capsys):
     """Acceptance: newton_euler + generate on the PUMA 560 (numeric, no friction) < 60 s."""
     puma = robodyn.models.load("puma560")
     start = time.process_time()
-    code = generate(newton_euler(puma, "numeric", actuators=False), "c")
+    code = generate(newton_euler(puma, parameters="numeric", actuators=False), "c")
     elapsed = time.process_time() - start
     assert elapsed < 60.0
     ops = code.op_count
@@ -140,6 +143,6 @@ def test_puma560_op_count_beats_the_published_figures(capsys):
 def test_general_symbolic_models_agree_exactly(name):
     """keep_zeros=True: every inertial, geometric, gravity and actuator parameter a symbol."""
     model = robodyn.models.load(name)
-    lag = lagrange(model, "symbolic", keep_zeros=True)
+    lag = lagrange(model, parameters="symbolic", keep_zeros=True)
     assert len(lag.view.parameters) >= 39
-    _assert_exactly_equal(lag, newton_euler(model, "symbolic", keep_zeros=True))
+    _assert_exactly_equal(lag, newton_euler(model, parameters="symbolic", keep_zeros=True))

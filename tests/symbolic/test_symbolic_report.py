@@ -27,8 +27,8 @@ from robodyn.symbolic import (
 @pytest.fixture(scope="module")
 def arm():
     model = robodyn.models.load("planar_2r")
-    return lagrange(model, "symbolic", actuators=False), newton_euler(
-        model, "symbolic", actuators=False
+    return lagrange(model, parameters="symbolic", actuators=False), newton_euler(
+        model, parameters="symbolic", actuators=False
     )
 
 
@@ -85,7 +85,7 @@ def test_report_markdown_and_latex():
         assert heading in md
     assert "| $m_{1}$ | 2 | kg |" in md
     assert "| customized Newton-Euler |" in md and "| Lagrange closed form |" in md
-    tex = report(newton_euler(robodyn.models.load("scara"), "symbolic"), format="latex")
+    tex = report(newton_euler(robodyn.models.load("scara"), parameters="symbolic"), format="latex")
     assert tex.startswith(r"\documentclass{article}") and tex.rstrip().endswith(r"\end{document}")
     assert r"\subsection*{Parameters}" in tex
     with pytest.raises(ValueError, match="format"):

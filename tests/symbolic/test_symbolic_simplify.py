@@ -67,7 +67,7 @@ def test_drop_light_bodies_and_small_inertias(puma, rng):
 
 def test_small_angle_on_the_lecture_arm():
     model = robodyn.models.load("planar_2r")
-    exact = lagrange(model, "symbolic", actuators=False)
+    exact = lagrange(model, parameters="symbolic", actuators=False)
     small = simplify(exact, small_angle=True)
     m1, m2, l1, lc1, lc2, i1, i2 = (
         sp.Symbol(s, real=True) for s in ("m1", "m2", "l1", "lc1", "lc2", "Izz1_c", "Izz2_c")
@@ -75,7 +75,9 @@ def test_small_angle_on_the_lecture_arm():
     h11 = m1 * lc1**2 + i1 + m2 * (l1**2 + lc2**2 + 2 * l1 * lc2) + i2  # cos θ2 -> 1
     assert equivalent(small.B[0, 0], h11).equal
     assert not small.tau.atoms(sp.sin, sp.cos)
-    ne = simplify(newton_euler(model, "symbolic", actuators=False), small_angle=["joint2"])
+    ne = simplify(
+        newton_euler(model, parameters="symbolic", actuators=False), small_angle=["joint2"]
+    )
     assert not any(e.has(sp.sin(ne.q[1]), sp.cos(ne.q[1])) for _, e in ne.assignments)
     assert any(e.has(sp.sin(ne.q[0])) for _, e in ne.assignments)
     errors = {}

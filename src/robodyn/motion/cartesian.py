@@ -37,7 +37,7 @@ PLANES = {
 }
 
 
-def default_start(model, frame="tool", samples: int = 512, seed: int = 0) -> np.ndarray:
+def default_start(model, frame="tool", *, samples: int = 512, seed: int = 0) -> np.ndarray:
     """A well-conditioned start configuration (n,): of ``samples`` random configurations
     in the joint limits (±π where unlimited), the one whose frame Jacobian has the
     largest smallest singular value (the farthest from a singularity)."""
@@ -132,8 +132,8 @@ def ellipse(
     model,
     center=None,
     axes=None,
-    plane="xy",
     *,
+    plane="xy",
     frame="tool",
     period=None,
     peak_acceleration=None,
@@ -209,10 +209,11 @@ def ellipse(
     )
 
 
-def circle(model, center=None, radius=None, plane="xy", **kwargs) -> Trajectory:
-    """A circle: :func:`ellipse` with equal semi-axes ``radius`` (m)."""
+def circle(model, center=None, radius=None, *, plane="xy", **options) -> Trajectory:
+    """A circle: :func:`ellipse` with equal semi-axes ``radius`` (m); ``plane`` and the
+    keyword-only ``options`` as :func:`ellipse`."""
     axes = None if radius is None else (radius, radius)
-    return ellipse(model, center, axes, plane, **kwargs)
+    return ellipse(model, center, axes, plane=plane, **options)
 
 
 def line(

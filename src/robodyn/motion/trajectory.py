@@ -83,7 +83,7 @@ def _vector(value, name, n=None) -> np.ndarray:
     return a if n is None else np.broadcast_to(a, (n,)).copy()
 
 
-def sinusoid(amplitude, frequency, duration, rate, offset=0.0) -> Trajectory:
+def sinusoid(amplitude, frequency, duration, rate, *, offset=0.0) -> Trajectory:
     """``q = offset + amplitude · sin(2π · frequency · t)``, per joint.
 
     ``amplitude`` and ``offset`` are numbers or (n,) vectors (rad or m); ``frequency`` in
@@ -111,7 +111,7 @@ def _via_velocities(points, times):
     return v
 
 
-def polynomial(points, times, rate, order: int = 5, velocities=None) -> Trajectory:
+def polynomial(points, times, rate, *, order: int = 5, velocities=None) -> Trajectory:
     """Piecewise cubic (``order=3``) or quintic (``order=5``) motion through via points.
 
     Args:

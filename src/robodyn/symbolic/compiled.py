@@ -81,5 +81,5 @@ def compile_dynamics(model: Model, *, actuators: bool = True) -> CompiledDynamic
     """
     if not isinstance(model, Model):
         raise ValueError(f"model must be a robodyn.Model, got {type(model).__name__}")
-    code = generate(newton_euler(model, "numeric", actuators=actuators), "numba")
+    code = generate(newton_euler(model, parameters="numeric", actuators=actuators), "numba")
     return CompiledDynamics(model, bool(actuators), code)

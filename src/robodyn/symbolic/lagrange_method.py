@@ -110,7 +110,7 @@ def _column(v):
 
 
 def lagrange(
-    model, parameters="numeric", actuators: bool = True, *, keep_zeros: bool = False
+    model, *, parameters="numeric", actuators: bool = True, keep_zeros: bool = False
 ) -> LagrangeResult:
     """The Lagrange dynamic model of ``model`` (see the module docstring for each step).
 

@@ -164,7 +164,7 @@ def _grouped_tau(result, simplify) -> str:
     return r"\begin{aligned}" + r" \\ ".join(lines) + r"\end{aligned}"
 
 
-def to_latex(result, simplify: bool = True) -> dict[str, str]:
+def to_latex(result, *, simplify: bool = True) -> dict[str, str]:
     """LaTeX of the model: ``"B"``, ``"C"`` (Lagrange) or ``"Cqd"`` (C q̇, Newton-Euler),
     ``"G"``, ``"F"`` and ``"K"`` (with the actuators), and ``"tau"`` (an ``aligned``
     block, each torque's terms grouped as in :func:`tau_terms`).
@@ -215,9 +215,9 @@ def _escape(text: str) -> str:
 
 def report(
     model,
+    *,
     method: str = "lagrange",
     parameters="symbolic",
-    *,
     actuators: bool = True,
     format: str = "markdown",
     simplify: bool = True,
@@ -241,11 +241,11 @@ def report(
         derive = {"lagrange": lagrange, "newton_euler": newton_euler}.get(method)
         if derive is None:
             raise ValueError(f"method must be 'lagrange' or 'newton_euler', got {method!r}")
-        result = derive(model, parameters, actuators=actuators)
+        result = derive(model, parameters=parameters, actuators=actuators)
     else:
         result = model
     view, m = result.view, result.model
-    tex = to_latex(result, simplify)
+    tex = to_latex(result, simplify=simplify)
     blocks = [("h1", f"Dynamic model of {m.name}")]
     derivation = "Lagrange" if result.method == "lagrange" else "customized Newton-Euler"
     blocks.append(

@@ -253,9 +253,9 @@ def _body_wrench(b, body: _Body, j, w, wd, a, form, expanded):
 
 def newton_euler(
     model,
+    *,
     parameters="numeric",
     actuators: bool = True,
-    *,
     keep_zeros: bool = False,
     wrench_form: str = "auto",
     regroup: bool | None = None,

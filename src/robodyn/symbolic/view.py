@@ -404,8 +404,8 @@ def _chosen(parameters, candidates: dict[str, _Candidate]) -> set[str]:
 
 def symbolic_model(
     model: Model,
-    parameters: str | Iterable[str] = "numeric",
     *,
+    parameters: str | Iterable[str] = "numeric",
     keep_zeros: bool = False,
 ) -> SymbolicModel:
     """The symbolic view of ``model`` (see the module docstring for names and rules).
@@ -489,4 +489,4 @@ def as_view(
     """``model`` itself if it is a :class:`SymbolicModel`, else its symbolic view."""
     if isinstance(model, SymbolicModel):
         return model
-    return symbolic_model(model, parameters, keep_zeros=keep_zeros)
+    return symbolic_model(model, parameters=parameters, keep_zeros=keep_zeros)
