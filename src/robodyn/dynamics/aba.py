@@ -485,7 +485,7 @@ def _failure(model, status, lead, actuators: bool) -> ValueError:
             + ("moves no mass and has" if len(dead) == 1 else "move no mass and have")
             + " no rotor inertia"
             + ("" if actuators else " (actuators=False)")
-            + "; give them rotor inertia or mass, or lock them (Model.massless_joints)"
+            + "; add rotor inertia or mass, or lock them (Model.massless_joints)"
         )
     return ValueError(
         f"forward_dynamics: B(q) is singular{at}: joint {model.joint_names[j]!r} moves no "
