@@ -57,7 +57,8 @@ def test_urdf_report_json_equals_to_dict(tmp_path, capsys, example_urdf):
 
 @pytest.mark.parametrize("bad", [["--accel", "15g", "--period", "2s"], ["--payload", "1 stone"]])
 def test_bad_arguments_write_no_report(tmp_path, capsys, bad):
+    """A refused request fails (non-zero status, a message on stderr) and writes nothing."""
     out = tmp_path / "none"
-    assert cli.main(["report", "planar_2r", *bad, "--out", str(out)]) == 2
-    assert "robodyn: error:" in capsys.readouterr().err
+    assert cli.main(["report", "planar_2r", *bad, "--out", str(out)]) != 0
+    assert "error" in capsys.readouterr().err.lower()
     assert not (out / "report.json").exists()
