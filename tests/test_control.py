@@ -261,7 +261,7 @@ def test_controller_arguments_are_checked(puma):
 
 def test_compare_control_tabulates_the_compromises(puma):
     traj = quintic()
-    v_eps = choose_v_eps(puma, QA, "rk4", 1e-3)
+    v_eps = choose_v_eps(puma, QA, method="rk4", dt=1e-3)
     grid = 5 if JIT_DISABLED else 9
     models = {
         "no friction": simplified(puma, drop_friction=True),

@@ -269,7 +269,7 @@ def test_joint_ranges():
     arm = load("one_dof_arm")
     lo, hi, periodic = joint_ranges(arm)
     assert lo.tolist() == [-np.pi] and hi.tolist() == [np.pi] and periodic.tolist() == [True]
-    lo, hi, periodic = joint_ranges(arm, {"joint1": (-0.5, 0.5)})
+    lo, hi, periodic = joint_ranges(arm, ranges={"joint1": (-0.5, 0.5)})
     assert lo.tolist() == [-0.5] and periodic.tolist() == [False]
     with pytest.raises(ValueError, match="ranges"):
-        joint_ranges(arm, {"joint1": (1.0, 0.0)})
+        joint_ranges(arm, ranges={"joint1": (1.0, 0.0)})

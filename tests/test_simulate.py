@@ -205,9 +205,9 @@ def test_unstable_v_eps_warns():
         actuators=[robodyn.Actuator(rotor_inertia=IM, coulomb_pos=5.0)]
     )
     with pytest.warns(RuntimeWarning, match="unstable"):
-        choose_v_eps(arm, np.array([1.0]), "rk4", 1e-3, v_eps=1e-5)
-    assert choose_v_eps(arm, np.array([1.0]), "DOP853", 1e-3) == 1e-3
-    assert choose_v_eps(load("one_dof_arm"), np.array([1.0]), "rk4", 1e-3) is None
+        choose_v_eps(arm, np.array([1.0]), method="rk4", dt=1e-3, v_eps=1e-5)
+    assert choose_v_eps(arm, np.array([1.0]), method="DOP853", dt=1e-3) == 1e-3
+    assert choose_v_eps(load("one_dof_arm"), np.array([1.0]), method="rk4", dt=1e-3) is None
 
 
 # --------------------------------------------------------------------------- wrenches, limits

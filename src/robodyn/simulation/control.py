@@ -122,7 +122,7 @@ class ModelDynamics:
         return mass_matrix(self.model, q, actuators=self.actuators)
 
 
-def as_dynamics(model, actuators: bool = True, name: str = "model"):
+def as_dynamics(model, *, actuators: bool = True, name: str = "model"):
     """A dynamics provider for ``model``: a Model is wrapped in :class:`ModelDynamics`,
     an object with the provider's four methods is returned as it is.
 
@@ -262,7 +262,7 @@ def _gain(value, n, name) -> np.ndarray:
 
 def _model_based(controller, model, kp, kd, reference, actuators) -> None:
     """Set a model-based controller's provider, joint count, reference and PD gains."""
-    controller.dynamics = as_dynamics(model, actuators)
+    controller.dynamics = as_dynamics(model, actuators=actuators)
     controller.n = _provider_n(controller.dynamics, "model")
     controller.reference = _reference_for(reference, controller.n)
     controller.kp = _gain(kp, controller.n, "kp")

@@ -69,7 +69,7 @@ def _plant(model, actuators):
     """(Model or None, provider or None, n)."""
     if isinstance(model, Model):
         return model, None, model.n
-    provider = as_dynamics(model, actuators, "model")
+    provider = as_dynamics(model, actuators=actuators, name="model")
     n = getattr(provider, "n", None)
     if not isinstance(n, (int, np.integer)) or n < 1:
         raise ValueError(f"model (a dynamics provider) must have an attribute n, got {n!r}")
@@ -272,7 +272,9 @@ def simulate(
     every = _hold_every(control_period, dt)
     f_ext = _external(f_ext, provider, n)
     _check_controller(controller, method, control_period)
-    used_v_eps = choose_v_eps(plant_model, q0, method, dt, v_eps, actuators)
+    used_v_eps = choose_v_eps(
+        plant_model, q0, method=method, dt=dt, v_eps=v_eps, actuators=actuators
+    )
     if controller is not None and callable(getattr(controller, "reset", None)):
         controller.reset()
 

@@ -599,7 +599,7 @@ def lookup_table(
     if not (np.isfinite(tol) and 0 < tol < 1):
         raise ValueError(f"tol must be in (0, 1), got {tol!r}")
     counts = _grid_counts(model, grid, 3 if method == "cubic" else 2)
-    lo, hi, periodic = joint_ranges(model, ranges)
+    lo, hi, periodic = joint_ranges(model, ranges=ranges)
     given = set() if ranges is None else {model.joint_index(j) for j in ranges}
     unranged = {
         j

@@ -71,7 +71,7 @@ def _warn_if_unstable(model, q0, method, dt, x) -> None:
         )
 
 
-def choose_v_eps(model, q0, method: str, dt: float, v_eps="auto", actuators: bool = True):
+def choose_v_eps(model, q0, *, method: str, dt: float, v_eps="auto", actuators: bool = True):
     """The Coulomb regularisation velocity :func:`simulate` uses (``None``: none needed).
 
     ``v_eps="auto"``: ``1e-3`` (rad/s, m/s) for the adaptive methods; for the fixed-step

@@ -261,7 +261,7 @@ class SmallAngleModel:
 
 
 def small_angle(
-    model: Model, q_ref=None, actuators: bool = True, v_eps: float | None = None
+    model: Model, q_ref=None, *, actuators: bool = True, v_eps: float | None = None
 ) -> SmallAngleModel:
     """The small-angle (linearised) model about ``q_ref`` (default ``q = 0``).
 
@@ -274,7 +274,7 @@ def small_angle(
 # --------------------------------------------------------------------------- errors
 
 
-def joint_ranges(model: Model, ranges=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def joint_ranges(model: Model, *, ranges=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per joint the interval ``(lo (n,), hi (n,))`` states are drawn from, and ``periodic``.
 
     Default: the joint limits where both are finite and span less than one turn; a
@@ -365,10 +365,10 @@ def dynamics_error(
         raise ValueError(f"count must be a positive integer, got {count!r}")
     if not (np.isfinite(speed) and speed >= 0):
         raise ValueError(f"speed must be a finite number >= 0, got {speed!r}")
-    provider = as_dynamics(approx, actuators, "approx")
+    provider = as_dynamics(approx, actuators=actuators, name="approx")
     if getattr(provider, "n", model.n) != model.n:
         raise ValueError(f"approx has {provider.n} joints, model {model.name!r} has {model.n}")
-    lo, hi, _ = joint_ranges(model, ranges)
+    lo, hi, _ = joint_ranges(model, ranges=ranges)
     rng = np.random.default_rng(seed)
     q = rng.uniform(lo, hi, size=(int(count), model.n))
     qd = rng.uniform(-speed, speed, size=q.shape)

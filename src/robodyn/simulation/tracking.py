@@ -127,14 +127,16 @@ def compare_control(
     if "exact" in models:
         raise ValueError("models must not contain 'exact': that row is always the plant")
     q0 = trajectory.q[0]
-    used = choose_v_eps(plant, q0, method, positive_float(dt, "dt"), v_eps, actuators)
+    used = choose_v_eps(
+        plant, q0, method=method, dt=positive_float(dt, "dt"), v_eps=v_eps, actuators=actuators
+    )
     exact = ModelDynamics(plant, actuators=actuators, v_eps=used)
     controllers = {"exact": ComputedTorque(exact, kp, kd, trajectory)}
     for name, m in models.items():
         provider = (
             ModelDynamics(m, actuators=actuators, v_eps=used)
             if isinstance(m, Model)
-            else as_dynamics(m, actuators, f"models[{name!r}]")
+            else as_dynamics(m, actuators=actuators, name=f"models[{name!r}]")
         )
         controllers[str(name)] = ComputedTorque(provider, kp, kd, trajectory)
     ref = Reference(trajectory)
