@@ -28,9 +28,12 @@ def test_info_prints_joints_parameters_and_the_tool_pose(capsys):
     np.testing.assert_allclose(printed, expected, rtol=0, atol=1e-5)
 
 
-def test_list_names_every_built_in(capsys):
-    assert cli.main(["list"]) == 0
+def test_models_names_every_built_in_and_list_is_gone(capsys):
+    # issue 12: `list` and `models` were the same command; `models` stays.
+    assert cli.main(["models"]) == 0
     assert capsys.readouterr().out.split() == robodyn.models.names()
+    assert cli.main(["list"]) == 2
+    assert "invalid choice: 'list'" in capsys.readouterr().err
 
 
 def test_info_on_a_urdf_file(tmp_path, capsys):
@@ -144,7 +147,7 @@ def test_report_errors_are_one_line_and_write_nothing(tmp_path, args, message):
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("robodyn: error:"), result.stderr
     assert message in lines[0]
-    assert not out.exists() or not any(out.iterdir())
+    assert not out.exists()  # not even an empty folder
 
 
 def test_models_and_help():

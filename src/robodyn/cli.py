@@ -1,29 +1,32 @@
 """The ``robodyn`` command: the outer shell over the library (the core never imports it).
 
-    robodyn models                       the built-in robots (also: robodyn list)
+    robodyn models                       the built-in robots
     robodyn info puma560                 joints, parameters, frames and the tool pose
     robodyn report puma560 --trajectory ellipse --accel 15g --payload 1kg --out report
                                          the a-priori torques of a motion, per motor
 
-ROBOT is a built-in name, a URDF file or a DH table (.json). Errors are one line on
-stderr and a non-zero exit status; a report writes nothing unless it succeeds.
+ROBOT is a built-in name, a URDF file or a DH table (.json). Every error — a bad
+option, an unknown robot, an unreadable or invalid file, a motion whose torques
+overflow, an unexpected error of the library — is one line on stderr and exit status
+2 (``--debug`` shows the traceback instead); Ctrl-C is one line and exit status 130.
+A report with ``--out`` writes every file or none: the files are written into a hidden
+staging folder and moved into place at the end, undone if one move fails
+(:mod:`robodyn._cli_output`).
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
-import io
-import json
+import math
+import os
 import pathlib
 import re
-import shutil
 import sys
-import tempfile
 
 import numpy as np
 
 from . import models
+from ._cli_output import check_targets, commit, path_frame, staged, write_report_files
 from .io.dh import load_dh
 from .io.urdf import load_urdf
 from .kinematics import frame_pose
@@ -31,17 +34,36 @@ from .model import Model, ModelError
 
 G0 = 9.80665  # standard gravity, m/s² (for accelerations given in g)
 
+# Sampling of a report. 16 samples per period is the least that resolves a sinusoid's
+# acceleration peaks to within 2 % (cos(π/16) = 0.98); 200,000 samples keep a 6-joint
+# report (about 20 (N, n) arrays and the CSV text) under about 400 MB.
+MIN_RATE, MAX_RATE = 10.0, 100_000.0  # samples per second
+MIN_SAMPLES_PER_PERIOD = 16
+MAX_SAMPLES = 200_000
+MAX_CYCLES = 1000
+REPORT_FILES = ("report.json", "report.csv", "motor_torques.png", "torque_terms.png")
+
+
+class _UsageError(Exception):
+    """A command line argparse refuses (printed as one line, exit status 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors raised (one line) instead of printed with the usage."""
+
+    def error(self, message):
+        raise _UsageError(f"{self.prog}: {message} (see {self.prog} --help)")
+
 
 def _load(spec: str) -> Model:
-    path = pathlib.Path(spec)
-    if spec.endswith((".urdf", ".json")) or path.is_file():
-        if not path.is_file():
-            raise ModelError(f"{spec}: no such file")
-        return load_dh(path) if spec.endswith(".json") else load_urdf(path)
+    """A built-in robot name, a URDF file or a DH table (``.json``)."""
+    if spec.endswith((".urdf", ".json")) or os.sep in spec or os.path.lexists(spec):
+        return load_dh(spec) if spec.endswith(".json") else load_urdf(spec)
     return models.load(spec)
 
 
 def _numbers(text: str | None, count: int | None, what: str) -> np.ndarray | None:
+    """Comma- or space-separated finite numbers; ``count`` of them unless None."""
     if text is None:
         return None
     try:
@@ -50,7 +72,7 @@ def _numbers(text: str | None, count: int | None, what: str) -> np.ndarray | Non
         raise ValueError(f"{what} must be numbers separated by commas, got {text!r}") from None
     if count is not None and values.shape != (count,):
         raise ValueError(f"{what} needs {count} values, got {values.size}")
-    if not np.isfinite(values).all():
+    if values.size == 0 or not np.isfinite(values).all():
         raise ValueError(f"{what} must be finite numbers, got {text!r}")
     return values
 
@@ -65,14 +87,31 @@ _QUANTITY = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*([a-z
 
 
 def parse_quantity(text: str, units: dict, what: str) -> float:
-    """``"15g"`` -> 147.1 with ``units = {"g": 9.80665, ...}``; a clear error otherwise."""
+    """``"15g"`` -> 147.1 with ``units = {"g": 9.80665, ...}``; a finite number > 0.
+
+    Raises ``ValueError`` naming ``what`` (the option) otherwise.
+    """
     m = _QUANTITY.match(text)
     if not m or m.group(2) not in units:
         raise ValueError(
             f"{what} must be a number with a unit ({', '.join(u or '(none)' for u in units)}), "
             f"got {text!r}"
         )
-    return float(m.group(1)) * units[m.group(2)]
+    value = float(m.group(1)) * units[m.group(2)]
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{what} must be a finite number > 0, got {text!r}")
+    return value
+
+
+def _in_range(text: str, what: str, lo: float, hi: float, unit: str) -> float:
+    """``text`` as a number in [lo, hi]; ``ValueError`` naming ``what`` otherwise."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not lo <= value <= hi:  # NaN fails too
+        raise ValueError(f"{what} must be a number from {lo:g} to {hi:g} {unit}, got {text!r}")
+    return value
 
 
 ACCEL_UNITS = {"g": G0, "m/s2": 1.0, "m/s^2": 1.0, "m/s²": 1.0, "": 1.0}
@@ -154,89 +193,114 @@ class _Progress:
             print(f"\r{self.label} [{bar:<25}] {pct:3d}%", end=end, file=sys.stderr, flush=True)
 
 
-def _trajectory(model: Model, args):
+def _check_sampling(duration: float, period: float, rate: float, timing: str) -> None:
+    """Refuse a motion with fewer than 16 samples per period or more than MAX_SAMPLES.
+
+    ``timing`` names the options that set the period (for the message).
+    """
+    per_period = period * rate
+    if per_period < MIN_SAMPLES_PER_PERIOD:
+        raise ValueError(
+            f"{timing} gives a period of {period:.3g} s, only {per_period:.3g} samples at "
+            f"--rate {rate:g}; a report needs at least {MIN_SAMPLES_PER_PERIOD} per period "
+            f"(raise --rate or slow the motion with {timing})"
+        )
+    if duration * rate > MAX_SAMPLES:
+        raise ValueError(
+            f"--rate {rate:g} over {duration:.3g} s is {duration * rate:.3g} samples, more "
+            f"than the {MAX_SAMPLES} a report may have (lower --rate or shorten the motion)"
+        )
+
+
+def _closed_path(model: Model, args, rate: float):
+    """The ellipse or circle of ``args`` (its period known before anything is solved)."""
+    from .kinematics.forward import forward_kinematics
     from .motion import cartesian
+
+    if args.accel is not None and args.period is not None:
+        raise ValueError("give --accel or --period, not both")
+    if not 1 <= args.cycles <= MAX_CYCLES:
+        raise ValueError(f"--cycles must be from 1 to {MAX_CYCLES}, got {args.cycles}")
+    circle = args.trajectory == "circle"
+    axes = _numbers(args.axes, 1 if circle else 2, "--axes")
+    q0 = cartesian.default_start(model, frame=args.frame)
+    if axes is None:  # the library's default: 10 % and 5 % of the frame's reach
+        reach = np.linalg.norm(
+            frame_pose(model, q0, args.frame)[:3, 3] - forward_kinematics(model, q0)[0, :3, 3]
+        )
+        axes = np.array([0.10, 0.05]) * reach
+    elif circle:
+        axes = np.array([axes[0], axes[0]])
+    if not (axes > 0).all():
+        raise ValueError(f"--axes must be positive lengths in m, got {args.axes!r}")
+    if args.period is not None:
+        timing = {"period": parse_quantity(args.period, TIME_UNITS, "--period")}
+        period, what = timing["period"], f"--period {args.period}"
+    else:
+        accel = args.accel or "1g"
+        timing = {"peak_acceleration": parse_quantity(accel, ACCEL_UNITS, "--accel")}
+        period = 2 * math.pi * math.sqrt(axes.max() / timing["peak_acceleration"])
+        what = f"--accel {accel}"
+    _check_sampling(args.cycles * period, period, rate, what)
+    return cartesian.ellipse(
+        model,
+        _numbers(args.center, 3, "--center"),
+        axes,
+        plane=args.plane,
+        frame=args.frame,
+        cycles=args.cycles,
+        rate=rate,
+        q0=q0,
+        progress=_Progress("inverse kinematics"),
+        **timing,
+    )
+
+
+def _sinusoid(model: Model, args, rate: float):
+    """The sinusoid of ``args``: one amplitude for every joint, or one per joint."""
     from .motion import trajectory as tj
 
-    kind = args.trajectory
-    if kind in ("ellipse", "circle"):
-        timing = {}
-        if args.accel is not None and args.period is not None:
-            raise ValueError("give --accel or --period, not both")
-        if args.period is not None:
-            timing["period"] = parse_quantity(args.period, TIME_UNITS, "--period")
-        else:
-            timing["peak_acceleration"] = parse_quantity(
-                args.accel or "1g", ACCEL_UNITS, "--accel"
-            )
-        axes = _numbers(args.axes, 2 if kind == "ellipse" else 1, "--axes")
-        if axes is not None and kind == "circle":
-            axes = np.array([axes[0], axes[0]])
-        plane = args.plane
-        return cartesian.ellipse(
-            model,
-            _numbers(args.center, 3, "--center"),
-            axes,
-            plane,
-            frame=args.frame,
-            cycles=args.cycles,
-            rate=args.rate,
-            progress=_Progress("inverse kinematics"),
-            **timing,
-        )
-    if kind == "sinusoid":
-        amp = _numbers(args.amplitude, None, "--amplitude")
-        freq = 1.0 if args.frequency is None else float(args.frequency)
-        dur = parse_quantity(args.duration, TIME_UNITS, "--duration") if args.duration else 2.0
-        return tj.sinusoid(0.5 if amp is None else amp, freq, dur, args.rate)
-    raise ValueError(f"unknown trajectory {kind!r}")
+    amp = _numbers(args.amplitude or "0.5", None, "--amplitude")
+    if amp.size == 1:
+        amp = np.full(model.n, amp[0])
+    elif amp.size != model.n:
+        raise ValueError(f"--amplitude needs 1 value or one per joint ({model.n}), got {amp.size}")
+    freq = _in_range(args.frequency or "1", "--frequency", 1e-6, MAX_RATE, "Hz")
+    if freq <= 0:
+        raise ValueError(f"--frequency must be > 0 Hz, got {args.frequency!r}")
+    dur = parse_quantity(args.duration, TIME_UNITS, "--duration") if args.duration else 2.0
+    _check_sampling(dur, 1.0 / freq, rate, f"--frequency {args.frequency or '1'}")
+    return tj.sinusoid(amp, freq, dur, rate)
 
 
-def _write_report(report, model, traj, out: pathlib.Path) -> list[str]:
-    """Write every file into a fresh temporary folder, then move them into ``out``."""
-    from .report import plots as plot
+def _trajectory(model: Model, args):
+    rate = _in_range(args.rate, "--rate", MIN_RATE, MAX_RATE, "samples per second")
+    if args.trajectory in ("ellipse", "circle"):
+        return _closed_path(model, args, rate)
+    return _sinusoid(model, args, rate)
 
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
-    with tempfile.TemporaryDirectory(dir=out, prefix=".robodyn-") as tmp:
-        tmpdir = pathlib.Path(tmp)
-        (tmpdir / "report.json").write_text(json.dumps(report.to_dict(), indent=2) + "\n")
-        buf = io.StringIO()
-        w = csv.writer(buf)
-        names = report.joint_names
-        w.writerow(
-            [
-                "time_s",
-                *[f"q_{n}" for n in names],
-                *[f"tau_{n}" for n in names],
-                *[f"motor_tau_{n}" for n in names],
-            ]
-        )
-        for k in range(report.t.shape[0]):
-            w.writerow(
-                [
-                    f"{report.t[k]:.6g}",
-                    *(f"{x:.9g}" for x in report.q[k]),
-                    *(f"{x:.9g}" for x in report.tau[k]),
-                    *(f"{x:.9g}" for x in report.motor_tau[k]),
-                ]
-            )
-        (tmpdir / "report.csv").write_text(buf.getvalue())
-        plot.plot_motor_torques(report, tmpdir / "motor_torques.png")
-        plot.plot_terms(report, tmpdir / "torque_terms.png")
-        frame = traj.cartesian.get("frame", "tool" if "tool" in model.frame_names else None)
-        if frame is not None:
-            traced = frame_pose(model, traj.q, frame)[:, :3, 3]
-            plot.plot_path(
-                traced,
-                tmpdir / "path.png",
-                f"{model.name}: {frame} path",
-                traj.cartesian.get("position"),
-            )
-        for f in sorted(tmpdir.iterdir()):
-            shutil.move(str(f), out / f.name)
-            written.append(f.name)
-    return written
+
+def _motion_options(args) -> str:
+    """The options given that set the motion's size and speed, for messages."""
+    names = ("accel", "period", "axes", "amplitude", "frequency", "duration", "payload")
+    given = [f"--{n} {getattr(args, n)}" for n in names if getattr(args, n) is not None]
+    return ", ".join(given) or f"the default {args.trajectory}"
+
+
+def _check_finite(report, args) -> None:
+    """Refuse a report with inf or NaN torques (an overflow), naming the motion options.
+
+    NaN in a summary is allowed (it means "no limit" in the utilisations); inf is not.
+    """
+    series = [report.t, report.q, report.qd, report.qdd, report.tau, report.motor_tau]
+    series += list(report.terms.values())
+    summary = [np.asarray(getattr(report, key), dtype=float) for key in report.SUMMARY]
+    if all(np.isfinite(a).all() for a in series) and not any(np.isinf(a).any() for a in summary):
+        return
+    raise ValueError(
+        f"the torques overflow (inf or NaN) for this motion ({_motion_options(args)}); "
+        "choose a smaller or slower motion"
+    )
 
 
 def _default_frame(model: Model) -> str:
@@ -259,30 +323,51 @@ def _report(args) -> int:
     model = _load(args.robot)
     if args.frame is None:
         args.frame = _default_frame(model)
+    elif args.frame not in model.frame_names:
+        raise ValueError(
+            f"--frame {args.frame!r}: model {model.name!r} has no such frame; its frames are "
+            f"{list(model.frame_names)}"
+        )
     traj = _trajectory(model, args)
+    out = None if args.out is None else pathlib.Path(args.out)
+    if out is not None:  # before anything is computed or written
+        names = REPORT_FILES + (("path.png",) if path_frame(model, traj) else ())
+        check_targets(out, names)
     payload = None
     if args.payload is not None:
         mass = parse_quantity(args.payload, MASS_UNITS, "--payload")
         payload = Payload(mass, frame=args.frame)
-    report = torque_report(model, traj, payload=payload)
+    try:
+        with np.errstate(all="ignore"):  # an overflow is refused by _check_finite, by name
+            report = torque_report(model, traj, payload=payload)
+    except ModelError:
+        raise
+    except ValueError as exc:  # e.g. a limit or an overflow: say which motion
+        raise ValueError(f"{exc} (the motion: {_motion_options(args)})") from None
+    _check_finite(report, args)
+    if out is not None:
+        with staged(out) as folder:
+            files = write_report_files(report, model, traj, folder)
+            commit(folder, out, files)
     print(
         f"{report.model_name}: {report.description}; {traj.t.shape[0]} samples over "
         f"{traj.duration:.3g} s"
     )
     print(report.table())
-    if args.out is not None:
-        files = _write_report(report, model, traj, pathlib.Path(args.out))
+    if out is not None:
         print(f"wrote {', '.join(files)} to {args.out}")
     return 0
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="robodyn", description="Robot manipulator models: kinematics, dynamics, torques."
+    )
+    parser.add_argument(
+        "--debug", action="store_true", help="show the traceback of an error (before COMMAND)"
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     sub.add_parser("models", help="list the built-in robots")
-    sub.add_parser("list", help="list the built-in robots (same as models)")
     info = sub.add_parser("info", help="describe a robot: joints, parameters, frames, a pose")
     info.add_argument("robot", help="a built-in robot name, a URDF file or a DH .json file")
     info.add_argument("--q", help="joint values, comma-separated (rad, m); default zeros")
@@ -290,7 +375,7 @@ def _parser() -> argparse.ArgumentParser:
         "report",
         help="a-priori torques of a trajectory, per joint and per motor",
         description="Compute the torques a motion needs (peak, RMS, power per motor), print "
-        "a table and, with --out, write report.json, report.csv and PNG plots.",
+        "a table and, with --out, write report.json, report.csv and PNG plots (all or none).",
     )
     rep.add_argument("robot", help="a built-in robot name, a URDF file or a DH .json file")
     rep.add_argument(
@@ -308,12 +393,21 @@ def _parser() -> argparse.ArgumentParser:
         "--center",
         help="centre X,Y,Z in m (default: the tool at a well-conditioned start configuration)",
     )
-    rep.add_argument("--axes", help="semi-axes A,B in m (a circle: its radius)")
+    rep.add_argument(
+        "--axes",
+        help="semi-axes A,B in m (a circle: its radius; default 10 %% and 5 %% of the reach)",
+    )
     rep.add_argument(
         "--plane", default="xy", choices=("xy", "yz", "xz"), help="plane of the path (default xy)"
     )
-    rep.add_argument("--cycles", type=int, default=1, help="revolutions (default 1)")
-    rep.add_argument("--amplitude", help="sinusoid amplitude per joint, rad (default 0.5)")
+    rep.add_argument(
+        "--cycles", type=int, default=1, help=f"revolutions, 1 to {MAX_CYCLES} (default 1)"
+    )
+    rep.add_argument(
+        "--amplitude",
+        help="sinusoid amplitude, rad or m: one value for every joint or one per joint "
+        "(default 0.5)",
+    )
     rep.add_argument("--frequency", help="sinusoid frequency, Hz (default 1)")
     rep.add_argument("--duration", help="sinusoid duration, e.g. 2s (default 2s)")
     rep.add_argument("--payload", help="a load at the frame, e.g. 1kg or 500g")
@@ -322,26 +416,54 @@ def _parser() -> argparse.ArgumentParser:
         help="the frame that moves and carries the payload "
         "(default: 'tool', or a URDF's last link)",
     )
-    rep.add_argument("--rate", type=float, default=1000.0, help="samples per second")
+    rep.add_argument(
+        "--rate",
+        default="1000",
+        help=f"samples per second, {MIN_RATE:g} to {MAX_RATE:g}, at least "
+        f"{MIN_SAMPLES_PER_PERIOD} per period and at most {MAX_SAMPLES} in all (default 1000)",
+    )
     rep.add_argument("--out", help="folder for report.json, report.csv and plots")
     return parser
 
 
+def _command(args) -> int:
+    if args.command == "models":
+        for name in models.names():
+            print(name)
+        return 0
+    if args.command == "info":
+        model = _load(args.robot)
+        print(format_info(model, _parse_q(args.q, model)))
+        return 0
+    return _report(args)
+
+
+def _one_line(exc: BaseException) -> str:
+    """The error line: the message with its line breaks folded; the type if unexpected."""
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    if isinstance(exc, (ValueError, OSError, _UsageError)):  # ModelError is a ValueError
+        return f"robodyn: error: {text}"
+    return f"robodyn: error: unexpected {type(exc).__name__}: {text} (--debug shows where)"
+
+
 def main(argv=None) -> int:
-    args = _parser().parse_args(argv)
+    """Run the command line ``argv`` (default ``sys.argv[1:]``); return the exit status:
+    0 on success, 2 on any error (one line on stderr), 130 on Ctrl-C."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv[: next((i for i, a in enumerate(argv) if a in _COMMANDS), None)]
     try:
-        if args.command in ("list", "models"):
-            for name in models.names():
-                print(name)
-            return 0
-        if args.command == "info":
-            model = _load(args.robot)
-            print(format_info(model, _parse_q(args.q, model)))
-            return 0
-        return _report(args)
-    except (ModelError, ValueError, OSError) as exc:
-        print(f"robodyn: error: {exc}", file=sys.stderr)
+        return _command(_parser().parse_args(argv))
+    except KeyboardInterrupt:
+        print("robodyn: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:
+        if debug:
+            raise
+        print(_one_line(exc), file=sys.stderr)
         return 2
+
+
+_COMMANDS = ("models", "info", "report")
 
 
 if __name__ == "__main__":  # pragma: no cover
