@@ -185,6 +185,18 @@ def test_other_errors_are_one_line(tmp_path, capsys, args, message):
     assert message in _one_error_line(capsys.readouterr().err)
 
 
+@pytest.mark.filterwarnings("default")
+def test_a_warning_is_one_line_too(tmp_path, capsys):
+    # Principal moments (0.1, 0.1, 0.2 + 1e-9) break the triangle inequality by round-off:
+    # the loader repairs it with an InertiaWarning (Python prints it on two lines).
+    urdf = tmp_path / "pendulum.urdf"
+    urdf.write_text(PENDULUM.replace('izz="0.01"', 'izz="0.200000001"'))
+    assert cli.main(["info", str(urdf)]) == 0
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("robodyn: warning: InertiaWarning: "), lines
+    assert "pendulum.urdf: link 'arm'" in lines[0]
+
+
 def test_an_unexpected_library_error_is_one_line_and_debug_shows_it(monkeypatch, capsys):
     def broken(*_args, **_kwargs):
         raise ZeroDivisionError("float division by zero\nsecond line")

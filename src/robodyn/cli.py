@@ -22,6 +22,7 @@ import os
 import pathlib
 import re
 import sys
+import warnings
 
 import numpy as np
 
@@ -446,13 +447,22 @@ def _one_line(exc: BaseException) -> str:
     return f"robodyn: error: unexpected {type(exc).__name__}: {text} (--debug shows where)"
 
 
+def _warning_line(message, category, *_args, **_kwargs) -> None:
+    """A warning (e.g. an inertia a loader repaired) as one line on stderr, no source."""
+    text = " ".join(str(message).split())
+    print(f"robodyn: warning: {category.__name__}: {text}", file=sys.stderr)
+
+
 def main(argv=None) -> int:
     """Run the command line ``argv`` (default ``sys.argv[1:]``); return the exit status:
-    0 on success, 2 on any error (one line on stderr), 130 on Ctrl-C."""
+    0 on success, 2 on any error (one line on stderr), 130 on Ctrl-C. Warnings are one
+    line each too (``robodyn: warning: ...``)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv[: next((i for i, a in enumerate(argv) if a in _COMMANDS), None)]
     try:
-        return _command(_parser().parse_args(argv))
+        with warnings.catch_warnings():
+            warnings.showwarning = _warning_line
+            return _command(_parser().parse_args(argv))
     except KeyboardInterrupt:
         print("robodyn: interrupted", file=sys.stderr)
         return 130

@@ -463,7 +463,10 @@ def load_urdf(
             inertia_rtol=inertia_rtol,
             inertia_atol=inertia_atol,
         )
-        _assemble(doc, links, joints, builder)
+        # Huge placements or masses can overflow while merging; the builder refuses the
+        # non-finite or out-of-range result with a message naming the joint.
+        with np.errstate(over="ignore", invalid="ignore"):
+            _assemble(doc, links, joints, builder)
         return builder.build()
     except ValueError as e:  # ModelError included: a builder's check, prefixed with the file
         if isinstance(e, ModelError) and str(e).startswith(label):
