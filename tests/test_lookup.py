@@ -273,3 +273,53 @@ def test_joint_ranges():
     assert lo.tolist() == [-0.5] and periodic.tolist() == [False]
     with pytest.raises(ValueError, match="ranges"):
         joint_ranges(arm, ranges={"joint1": (1.0, 0.0)})
+
+
+def test_packed_descriptor_layout_and_kernel(rng):
+    """The kernels on a hand-made table: a 2-D group (joints 2, 0) filling components
+    2 and 0, and a constant group filling component 1; linear against SciPy."""
+    from robodyn.simulation._lookup_kernels import (
+        AXIS_FIELDS,
+        COMPONENTS,
+        DIMS,
+        HEADER,
+        STEP,
+        VALUE_OFFSET,
+        interpolate,
+        pack_groups,
+    )
+
+    lo, step, periodic = np.array([-1.0, 0.0, 0.5]), np.array([0.5, 1.0, 0.25]), np.zeros(3)
+    grid = rng.normal(size=(4, 5, 2))  # points on joint 2, on joint 0; 2 components
+    const = np.array([7.0])
+    ints, reals, values = pack_groups(
+        [((2, 0), (4, 5), (2, 0), grid.reshape(20, 2)), ((), (), (1,), const)],
+        lo,
+        step,
+        periodic,
+    )
+    assert ints[0] == 2 and ints[1 + DIMS] == 2 and ints[1 + COMPONENTS] == 2
+    assert ints[1 + VALUE_OFFSET] == 0 and list(ints[1 + HEADER : 1 + HEADER + 6]) == [
+        2, 0, 4, 5, 2, 0,
+    ]  # fmt: skip
+    second = 1 + HEADER + 6
+    assert ints[second + DIMS] == 0 and ints[second + VALUE_OFFSET] == 40
+    assert reals.shape == (2 * AXIS_FIELDS,) and reals[STEP] == 0.25 and reals[4] == 0.5
+    q = rng.uniform([-1.0, 0.0, 0.5], [1.0, 0.0, 1.25], size=(50, 3))
+    out, grad = np.empty((50, 3)), np.empty((50, 3, 3))
+    interpolate(q, ints, reals, values, False, True, out, grad)
+    axes = (0.5 + 0.25 * np.arange(4), -1.0 + 0.5 * np.arange(5))
+    for c, comp in ((0, 2), (1, 0)):
+        want = RegularGridInterpolator(axes, grid[:, :, c])(q[:, [2, 0]])
+        np.testing.assert_allclose(out[:, comp], want, rtol=1e-13, atol=1e-13)
+    np.testing.assert_array_equal(out[:, 1], 7.0)
+    np.testing.assert_array_equal(grad[:, 1], 0.0)
+    np.testing.assert_array_equal(grad[:, :, 1], 0.0)  # nothing depends on joint 1
+    h = 1e-7  # bilinear: linear along each axis inside a cell, so differences are exact
+    for j in (0, 2):
+        dq = np.zeros(3)
+        dq[j] = h
+        up, down = np.empty((50, 3)), np.empty((50, 3))
+        interpolate(q + dq, ints, reals, values, False, False, up, grad[:0])
+        interpolate(q - dq, ints, reals, values, False, False, down, grad[:0])
+        np.testing.assert_allclose(grad[:, [0, 2], j], (up - down)[:, [0, 2]] / (2 * h), atol=1e-6)

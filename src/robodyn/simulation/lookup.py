@@ -22,190 +22,17 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from ..dynamics import gravity_torque, mass_matrix
 from ..dynamics.friction import passive_torque
 from ..model import Model
+from ._lookup_kernels import interpolate, pack_groups
 from .simplification import DynamicsError, dynamics_error, joint_ranges
 
 __all__ = ["LookupTable", "TableGroup", "lookup_table"]
 
 METHODS = ("linear", "cubic")
 _CHUNK = 32768  # states per batched evaluation while building
-
-
-# --------------------------------------------------------------------------- kernels
-
-
-@njit(cache=True)
-def _axis_weights(x, lo, step, g, periodic, cubic, idx, w, dw):
-    """Interpolation stencil of one grid axis at coordinate x: 2 (linear) or 4 (cubic)
-    grid indices ``idx``, weights ``w`` and their derivatives ``dw`` (per unit of x).
-
-    Non-periodic axes clamp x to the grid (constant extrapolation, zero slope outside);
-    cubic uses Keys' boundary rule f(-1) = 3 f(0) − 3 f(1) + f(2) at the ends.
-    """
-    u = (x - lo) / step
-    inside = 1.0
-    if periodic:
-        u = u - g * math.floor(u / g)
-        i = math.floor(u)
-        if i >= g:  # rounding at the period's end
-            i = 0
-            u = 0.0
-        f = u - i
-    else:
-        top = g - 1.0
-        if u < 0.0:
-            u = 0.0
-            inside = 0.0
-        elif u > top:
-            u = top
-            inside = 0.0
-        i = int(u)
-        if i > g - 2:
-            i = g - 2
-        f = u - i
-    if not cubic:
-        idx[0] = i
-        idx[1] = (i + 1) % g if periodic else i + 1
-        w[0] = 1.0 - f
-        w[1] = f
-        dw[0] = -inside / step
-        dw[1] = inside / step
-        return
-    f2 = f * f
-    f3 = f2 * f
-    a0 = 0.5 * (-f3 + 2.0 * f2 - f)
-    a1 = 0.5 * (3.0 * f3 - 5.0 * f2 + 2.0)
-    a2 = 0.5 * (-3.0 * f3 + 4.0 * f2 + f)
-    a3 = 0.5 * (f3 - f2)
-    s = inside / step
-    d0 = 0.5 * (-3.0 * f2 + 4.0 * f - 1.0) * s
-    d1 = 0.5 * (9.0 * f2 - 10.0 * f) * s
-    d2 = 0.5 * (-9.0 * f2 + 8.0 * f + 1.0) * s
-    d3 = 0.5 * (3.0 * f2 - 2.0 * f) * s
-    if periodic:
-        idx[0] = (i - 1) % g
-        idx[1] = i
-        idx[2] = (i + 1) % g
-        idx[3] = (i + 2) % g
-    else:
-        idx[0] = i - 1
-        idx[1] = i
-        idx[2] = i + 1
-        idx[3] = i + 2
-        if i == 0:  # ghost f(-1) = 3 f(0) - 3 f(1) + f(2)
-            a1 += 3.0 * a0
-            a2 -= 3.0 * a0
-            a3 += a0
-            d1 += 3.0 * d0
-            d2 -= 3.0 * d0
-            d3 += d0
-            a0 = 0.0
-            d0 = 0.0
-            idx[0] = 0
-        if i + 2 > g - 1:  # ghost f(g) = 3 f(g-1) - 3 f(g-2) + f(g-3)
-            a2 += 3.0 * a3
-            a1 -= 3.0 * a3
-            a0 += a3
-            d2 += 3.0 * d3
-            d1 -= 3.0 * d3
-            d0 += d3
-            a3 = 0.0
-            d3 = 0.0
-            idx[3] = g - 1
-    w[0] = a0
-    w[1] = a1
-    w[2] = a2
-    w[3] = a3
-    dw[0] = d0
-    dw[1] = d1
-    dw[2] = d2
-    dw[3] = d3
-
-
-@njit(cache=True)
-def _interpolate(q, ints, reals, values, cubic, with_grad, out, grad):
-    """All groups of one table at the states q (N, n), into out (N, m), grad (N, m, n).
-
-    ``ints``: [ngroups, then per group: kdims, ncomp, value offset, the kdims joint
-    indices, the kdims point counts, the ncomp component indices]; ``reals``: per group
-    and axis (lo, step, periodic) in the same order.
-    """
-    count = q.shape[0]
-    m = out.shape[1]
-    n = q.shape[1]
-    ngroups = ints[0]
-    slots = 4 if cubic else 2
-    idx = np.empty((n, 4), dtype=np.int64)
-    w = np.empty((n, 4))
-    dw = np.empty((n, 4))
-    stride = np.empty(n, dtype=np.int64)
-    sel = np.empty(n, dtype=np.int64)
-    wd = np.empty(n)
-    for s in range(count):
-        for c in range(m):
-            out[s, c] = 0.0
-            if with_grad:
-                for j in range(n):
-                    grad[s, c, j] = 0.0
-        p = 1
-        r = 0
-        for _ in range(ngroups):
-            kd = ints[p]
-            nc = ints[p + 1]
-            voff = ints[p + 2]
-            jp = p + 3
-            gp = jp + kd
-            cp = gp + kd
-            p = cp + nc
-            acc = 1
-            for d in range(kd - 1, -1, -1):
-                stride[d] = acc
-                acc *= ints[gp + d]
-            for d in range(kd):
-                _axis_weights(
-                    q[s, ints[jp + d]],
-                    reals[r + 3 * d],
-                    reals[r + 3 * d + 1],
-                    ints[gp + d],
-                    reals[r + 3 * d + 2] != 0.0,
-                    cubic,
-                    idx[d],
-                    w[d],
-                    dw[d],
-                )
-            r += 3 * kd
-            total = slots**kd
-            for it in range(total):
-                rem = it
-                flat = 0
-                wt = 1.0
-                for d in range(kd - 1, -1, -1):
-                    k = rem % slots
-                    rem //= slots
-                    sel[d] = k
-                    flat += idx[d, k] * stride[d]
-                    wt *= w[d, k]
-                if with_grad:
-                    for d in range(kd):
-                        x = dw[d, sel[d]]
-                        for e in range(kd):
-                            if e != d:
-                                x *= w[e, sel[e]]
-                        wd[d] = x
-                elif wt == 0.0:
-                    continue
-                base = voff + flat * nc
-                for c in range(nc):
-                    val = values[base + c]
-                    comp = ints[cp + c]
-                    out[s, comp] += wt * val
-                    if with_grad:
-                        for d in range(kd):
-                            grad[s, comp, ints[jp + d]] += wd[d] * val
 
 
 # --------------------------------------------------------------------------- tables
@@ -229,26 +56,14 @@ class _Table:
     """Tabulated components f_c(q) of one quantity (B's upper triangle or G)."""
 
     def __init__(self, groups, lo, step, periodic, m):
-        ints = [len(groups)]
-        reals = []
-        chunks = []
-        offset = 0
-        for joints, points, comps, vals in groups:
-            ints += [len(joints), len(comps), offset, *joints, *points, *comps]
-            for j in joints:
-                reals += [lo[j], step[j], 1.0 if periodic[j] else 0.0]
-            chunks.append(vals.reshape(-1))
-            offset += vals.size
-        self.ints = np.array(ints, dtype=np.int64)
-        self.reals = np.array(reals if reals else [0.0], dtype=np.float64)
-        self.values = np.concatenate(chunks) if chunks else np.zeros(0)
+        self.ints, self.reals, self.values = pack_groups(groups, lo, step, periodic)
         self.m = m
 
     def __call__(self, q, cubic, with_grad):
         count, n = q.shape
         out = np.empty((count, self.m))
         grad = np.empty((count, self.m, n) if with_grad else (1, 1, 1))
-        _interpolate(q, self.ints, self.reals, self.values, cubic, with_grad, out, grad)
+        interpolate(q, self.ints, self.reals, self.values, cubic, with_grad, out, grad)
         return out, grad
 
 
