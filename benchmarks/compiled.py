@@ -1,4 +1,4 @@
-"""robodyn.compile(model) beside the generic kernel and Pinocchio, in one process.
+"""robodyn.compile_dynamics(model) beside the generic kernel and Pinocchio, in one process.
 
     python benchmarks/compiled.py [--batch 100000] [--repeat 7]
 
