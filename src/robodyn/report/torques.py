@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._compat import trapezoid
 from ..dynamics.friction import coulomb_torque
 from ..dynamics.rnea import inverse_dynamics, motor_torques
 from ..model import Model
@@ -160,7 +161,7 @@ def torque_report(model: Model, trajectory: Trajectory, *, payload=None) -> Torq
     motor = motor_torques(model, tau)
     power = np.abs(tau * qd)
     t = trajectory.t
-    energy = np.trapezoid(power, t, axis=0) if t.shape[0] > 1 else np.zeros(model.n)
+    energy = trapezoid(power, t, axis=0) if t.shape[0] > 1 else np.zeros(model.n)
 
     def peak(a):
         return np.abs(a).max(axis=0)
