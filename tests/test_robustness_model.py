@@ -190,3 +190,20 @@ def test_builder_refuses_negative_limits_and_huge_numbers():
         b.build()
     with pytest.raises(robodyn.ModelError, match="joint 'k'.*position \\(m\\) 1e\\+200"):
         ModelBuilder("b").add_joint("k", placement=translation(z=1e200))
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "message"),
+    [
+        ("mass", "abc", "joint 'j' mass: expected"),
+        ("velocity_limit", [1.0, 2.0], "joint 'j' velocity_limit: expected shape"),
+        ("q_min", 1j, "joint 'j' q_min: expected real numbers"),
+        ("actuator", "motor", "joint 'j': actuator must be an Actuator"),
+        ("com", ("0", 0, 0), "joint 'j' com: expected real numbers"),
+    ],
+)
+def test_builder_errors_name_joint_and_field(field, value, message):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no ComplexWarning on the way
+        with pytest.raises(robodyn.ModelError, match=message):
+            ModelBuilder("b").add_joint("j", **{field: value})

@@ -48,12 +48,11 @@ def float_array(value, shape, where: str) -> np.ndarray:
     """
     try:
         a = np.array(value)
-        kind = a.dtype.kind
-        a = a.astype(np.float64)
     except (TypeError, ValueError):
         raise ModelError(f"{where}: expected numbers of shape {shape}, got {value!r}") from None
-    if kind not in "iuf":
+    if a.dtype.kind not in "iuf":
         raise ModelError(f"{where}: expected real numbers of shape {shape}, got {value!r}")
+    a = a.astype(np.float64)
     if a.shape != shape:
         raise ModelError(f"{where}: expected shape {shape}, got {a.shape}")
     return a

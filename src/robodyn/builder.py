@@ -20,6 +20,14 @@ from .model import _KINDS, Actuator, Frame, Mimic, Model, _is_index
 __all__ = ["ModelBuilder"]
 
 
+def _actuator(actuator, where: str) -> Actuator:
+    if actuator is None:
+        return Actuator()
+    if not isinstance(actuator, Actuator):
+        raise ModelError(f"{where}: actuator must be an Actuator or None, got {actuator!r}")
+    return actuator
+
+
 @dataclass
 class _JointSpec:
     name: str
@@ -109,16 +117,16 @@ class ModelBuilder:
             kind=_KINDS[kind],
             axis=_float_array(axis, (3,), f"{where} axis"),
             placement=np.eye(4) if placement is None else _check_transform(placement, where),
-            mass=mass,
+            mass=float(_float_array(mass, (), f"{where} mass")),
             com=_float_array(com, (3,), f"{where} com"),
             inertia=np.zeros((3, 3))
             if inertia is None
             else _float_array(inertia, (3, 3), f"{where} inertia"),
-            q_min=q_min,
-            q_max=q_max,
-            velocity_limit=velocity_limit,
-            effort_limit=effort_limit,
-            actuator=actuator or Actuator(),
+            q_min=float(_float_array(q_min, (), f"{where} q_min")),
+            q_max=float(_float_array(q_max, (), f"{where} q_max")),
+            velocity_limit=float(_float_array(velocity_limit, (), f"{where} velocity_limit")),
+            effort_limit=float(_float_array(effort_limit, (), f"{where} effort_limit")),
+            actuator=_actuator(actuator, where),
         )
         self._joints.append(spec)
         if body_frame is not None:
