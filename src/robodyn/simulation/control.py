@@ -26,8 +26,8 @@ a batch ``(..., n)``:
 
 A :class:`robodyn.Model` is turned into one by :class:`ModelDynamics` (done
 automatically by :func:`as_dynamics`); simplified models
-(:func:`robodyn.simplify.simplified` returns a Model, :func:`robodyn.simplify.small_angle`
-a provider) and look-up tables (:func:`robodyn.lookup.lookup_table`) are used the same
+(:func:`robodyn.simplified` returns a Model, :func:`robodyn.small_angle`
+a provider) and look-up tables (:func:`robodyn.lookup_table`) are used the same
 way. Nothing checks that a provider is exact: a controller given a wrong model simply
 controls worse, which is the point of :func:`robodyn.tracking.compare_control`.
 """

@@ -3,7 +3,8 @@
 The lectures' implementation slide (seeds/001): the dynamic model may be simplified —
 omit small masses and inertias, omit friction, ``sin θ ≈ θ`` and ``cos θ ≈ 1`` for
 small θ — and the error this introduces must be compensated by an on-line regulator.
-Here, numerically (no symbolic module exists yet):
+Here, numerically (the symbolic counterparts are :func:`robodyn.symbolic.simplify` and
+:func:`robodyn.symbolic.compare`):
 
 - :func:`simplified` returns a new :class:`robodyn.Model` (via ``Model.replace``) with
   small bodies, small inertias, friction, rotor inertia or springs dropped; it is a
