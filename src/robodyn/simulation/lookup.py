@@ -393,9 +393,9 @@ def lookup_table(
         method: ``"linear"`` (multilinear, C0, error O(h²)) or ``"cubic"`` (Catmull-Rom
             per axis, C1, error O(h³); Keys 1981, doi:10.1109/TASSP.1981.1163711).
         ranges: ``{joint: (lo, hi)}`` overriding the joint limits (see
-            :func:`robodyn.simulation.simplification.joint_ranges`: unlimited revolute joints are periodic
-            over ``[−π, π)``; an unlimited prismatic joint that must be tabulated needs a
-            range here).
+            :func:`robodyn.simulation.simplification.joint_ranges`: unlimited revolute
+            joints are periodic over ``[−π, π)``; an unlimited prismatic joint that must
+            be tabulated needs a range here).
         actuators: include the armature in B and the actuators' friction and springs in
             the provider's torques.
         coriolis: derive C(q, q̇) q̇ from the table of B (see :class:`LookupTable`).
