@@ -144,6 +144,7 @@ def test_sigint_during_the_report_exits_130_and_leaves_no_folder(tmp_path):
         (("--duration", "15q"), "--duration must be a number with a unit"),
         (("--cycles", "x"), "argument --cycles: invalid int value: 'x'"),
         (("--frame", "nope"), "--frame 'nope': model 'puma560' has no such frame"),
+        (("--accel", "2g"), "--accel applies to --trajectory ellipse or circle, not sinusoid"),
     ],
 )
 def test_sinusoid_option_errors(tmp_path, capsys, args, message):
@@ -160,6 +161,7 @@ def test_sinusoid_option_errors(tmp_path, capsys, args, message):
         (("report", "puma560", "--accel", "15q"), "--accel must be a number with a unit"),
         (("report", "puma560", "--accel=-1g"), "--accel must be a finite number > 0"),
         (("report", "puma560", "--cycles", "0"), "--cycles must be from 1 to 1000, got 0"),
+        (("report", "puma560", "--amplitude", "1"), "--amplitude applies to --trajectory sin"),
         (("report", "nope"), "unknown built-in robot 'nope'"),
         (("info", "nope"), "unknown built-in robot 'nope'"),
         (("info", "FILE", "--q", "x"), "--q must be numbers separated by commas"),

@@ -267,14 +267,32 @@ def _sinusoid(model: Model, args, rate: float):
     elif amp.size != model.n:
         raise ValueError(f"--amplitude needs 1 value or one per joint ({model.n}), got {amp.size}")
     freq = _in_range(args.frequency or "1", "--frequency", 1e-6, MAX_RATE, "Hz")
-    if freq <= 0:
-        raise ValueError(f"--frequency must be > 0 Hz, got {args.frequency!r}")
     dur = parse_quantity(args.duration, TIME_UNITS, "--duration") if args.duration else 2.0
     _check_sampling(dur, 1.0 / freq, rate, f"--frequency {args.frequency or '1'}")
     return tj.sinusoid(amp, freq, dur, rate)
 
 
+_OPTIONS_OF = {
+    "ellipse": ("accel", "period", "center", "axes", "plane", "cycles"),
+    "sinusoid": ("amplitude", "frequency", "duration"),
+}
+
+
+def _refuse_foreign_options(args) -> None:
+    """A motion option given for the other kind of motion is an error, not ignored."""
+    kind = "sinusoid" if args.trajectory == "sinusoid" else "ellipse"
+    other = "ellipse" if kind == "sinusoid" else "sinusoid"
+    defaults = {"plane": "xy", "cycles": 1}
+    for name in _OPTIONS_OF[other]:
+        if getattr(args, name) not in (None, defaults.get(name)):
+            raise ValueError(
+                f"--{name} applies to --trajectory "
+                f"{'ellipse or circle' if other == 'ellipse' else other}, not {args.trajectory}"
+            )
+
+
 def _trajectory(model: Model, args):
+    _refuse_foreign_options(args)
     rate = _in_range(args.rate, "--rate", MIN_RATE, MAX_RATE, "samples per second")
     if args.trajectory in ("ellipse", "circle"):
         return _closed_path(model, args, rate)
