@@ -222,16 +222,14 @@ def test_hundred_thousand_configurations_in_one_call(rng):
         np.testing.assert_allclose(poses[s], reference_poses(model, q[s]), rtol=0, atol=1e-13)
 
 
-def test_a_model_without_moving_joints():
-    """A URDF of fixed joints only (a sensor mount) has n = 0 and still has frames."""
-    m = robodyn.load_urdf(
-        "<robot name='mount'><link name='a'/><link name='b'/><joint name='f' type='fixed'>"
-        "<parent link='a'/><child link='b'/><origin xyz='1 0 0'/></joint></robot>"
-    )
-    assert m.n == 0
-    np.testing.assert_array_equal(robodyn.frame_pose(m, np.zeros(0), "b")[:3, 3], [1, 0, 0])
-    assert robodyn.forward_kinematics(m, np.zeros((5, 0))).shape == (5, 0, 4, 4)
-    assert robodyn.jacobian(m, np.zeros((2, 0)), "b").shape == (2, 6, 0)
+def test_a_urdf_without_moving_joints_is_refused():
+    """A URDF of fixed joints only (a sensor mount) is not a robodyn model (issue 11,
+    item 4): the reader refuses it, naming the file."""
+    with pytest.raises(robodyn.ModelError, match=r"^<string>: no moving joint"):
+        robodyn.load_urdf(
+            "<robot name='mount'><link name='a'/><link name='b'/><joint name='f' type='fixed'>"
+            "<parent link='a'/><child link='b'/><origin xyz='1 0 0'/></joint></robot>"
+        )
 
 
 @settings(max_examples=40 if not JIT_DISABLED else 8, deadline=None)
