@@ -91,11 +91,8 @@ DEFAULT_EXCEPTIONS = {
     "numeric functions take an explicit velocity or None",
     "parameters": "lagrange/newton_euler/symbolic_model default to numbers, the LaTeX "
     "report to symbols (a report is read, not evaluated)",
-    "name": "the name a new model gets",
-    "rtol": "integrator tolerance",
-    "atol": "integrator tolerance",
-    "duration": "excitation_trajectory's duration defaults to one period",
-    "frequency": "excitation_trajectory's fundamental frequency (an option there)",
+    "name": "the name a new model gets (from_dh, load_urdf) vs the argument name an "
+    "error message uses (as_dynamics)",
     "order": "a Butterworth filter's order (4) vs a polynomial's degree (5)",
 }
 
