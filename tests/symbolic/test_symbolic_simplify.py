@@ -133,3 +133,13 @@ def test_each_option_means_what_robodyn_simplified_means(options, rng):
     want = robodyn.inverse_dynamics(numeric, q, qd, qdd)
     np.testing.assert_allclose(_torques(simple, q, qd, qdd), want, atol=1e-11)
     assert np.abs(want - robodyn.inverse_dynamics(sprung, q, qd, qdd)).max() > 1e-3
+
+
+def test_simplify_checks_its_options_as_simplified_does(puma):
+    model, exact = puma
+    for bad in ({"drop_friction": "yes"}, {"drop_bodies_below": -1.0}, {"drop_inertia_below": "x"}):
+        name = next(iter(bad))
+        with pytest.raises(ValueError, match=name):
+            simplify(exact, **bad)
+        with pytest.raises(ValueError, match=name):
+            robodyn.simplified(model, **bad)

@@ -78,14 +78,58 @@ def simplify(
     Returns:
         A result of the same kind; ``options["simplified"]`` lists what was applied.
     """
-    from .lagrange_method import lagrange
-    from .newton_euler_method import newton_euler
+    for name, flag in (
+        ("drop_friction", drop_friction),
+        ("drop_rotor_inertia", drop_rotor_inertia),
+        ("drop_stiffness", drop_stiffness),
+    ):
+        if not isinstance(flag, (bool, np.bool_)):
+            raise ValueError(f"{name} must be True or False, got {flag!r}")
+    view = result.view
+    changes, notes = _body_changes(result, drop_bodies_below, drop_inertia_below)
+    zeros = tuple(sp.S.Zero for _ in range(view.n))
+    for flag, fields, note in (
+        (drop_friction, ("viscous", "coulomb_pos", "coulomb_neg"), "friction dropped"),
+        (drop_rotor_inertia, ("armature",), "rotor inertia dropped"),
+        (drop_stiffness, ("stiffness",), "springs dropped"),
+    ):
+        if flag:
+            changes.update(dict.fromkeys(fields, zeros))
+            notes.append(note)
+    if changes:
+        view = view.substitute(note="; ".join(notes), **changes)
+        result = _rederived(result, view)
+    joints = _joints(view, small_angle)
+    if joints:
+        names = ", ".join(result.model.joint_names[j] for j in joints)
+        notes.append(f"small angles: sin q ≈ q, cos q ≈ 1 for {names}")
+        result = _small_angles(result, view.substitute(note=notes[-1]), joints)
+    options = dict(result.options)
+    options["simplified"] = tuple(options.get("simplified", ())) + tuple(notes)
+    return dataclasses.replace(result, options=options)
 
+
+def _threshold(value, name: str, unit: str) -> float | None:
+    """A finite threshold >= 0 in ``unit``, or None; ValueError naming ``name``."""
+    if value is None:
+        return None
+    try:
+        limit = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a {unit} value or None, got {value!r}") from None
+    if not (np.isfinite(limit) and limit >= 0):
+        raise ValueError(f"{name} must be a finite {unit} value >= 0, got {limit!r}")
+    return limit
+
+
+def _body_changes(result, drop_bodies_below, drop_inertia_below) -> tuple[dict, list]:
+    """View changes and notes of the body options (light bodies, small inertias)."""
     view, model = result.view, result.model
-    notes = []
-    changes = {}
-    if drop_bodies_below is not None:
-        light = [j for j in range(view.n) if model.mass[j] < float(drop_bodies_below)]
+    mass_limit = _threshold(drop_bodies_below, "drop_bodies_below", "mass (kg)")
+    inertia_limit = _threshold(drop_inertia_below, "drop_inertia_below", "inertia (kg·m²)")
+    changes, notes = {}, []
+    if mass_limit is not None:
+        light = [j for j in range(view.n) if model.mass[j] < mass_limit]
         if light:
             zero3 = sp.zeros(3, 1)
             changes["mass"] = tuple(0 if j in light else m for j, m in enumerate(view.mass))
@@ -95,11 +139,9 @@ def simplify(
             )
             names = ", ".join(model.joint_names[j] for j in light)
             notes.append(f"bodies lighter than {drop_bodies_below:g} kg dropped ({names})")
-    if drop_inertia_below is not None:
+    if inertia_limit is not None:
         small = [
-            j
-            for j in range(view.n)
-            if np.linalg.eigvalsh(model.inertia[j]).max() < float(drop_inertia_below)
+            j for j in range(view.n) if np.linalg.eigvalsh(model.inertia[j]).max() < inertia_limit
         ]
         if small:
             inertia = changes.get("inertia", view.inertia)
@@ -110,48 +152,35 @@ def simplify(
             notes.append(
                 f"inertias below {drop_inertia_below:g} kg·m² dropped, point masses kept ({names})"
             )
-    if drop_friction:
-        zeros = tuple(sp.S.Zero for _ in range(view.n))
-        changes.update(viscous=zeros, coulomb_pos=zeros, coulomb_neg=zeros)
-        notes.append("friction dropped")
-    zeros = tuple(sp.S.Zero for _ in range(view.n))
-    if drop_rotor_inertia:
-        changes["armature"] = zeros
-        notes.append("rotor inertia dropped")
-    if drop_stiffness:
-        changes["stiffness"] = zeros
-        notes.append("springs dropped")
-    if changes:
-        view = view.substitute(note="; ".join(notes), **changes)
-        if result.method == "lagrange":
-            result = lagrange(view, actuators=result.actuators)
-        else:
-            keep = {
-                k: result.options[k] for k in ("wrench_form", "regroup") if k in result.options
-            }
-            result = newton_euler(view, actuators=result.actuators, **keep)
-    joints = _joints(view, small_angle)
-    if joints:
-        subs = {}
-        for j in joints:
-            subs[sp.sin(view.q[j])] = view.q[j]
-            subs[sp.cos(view.q[j])] = sp.S.One
-        names = ", ".join(model.joint_names[j] for j in joints)
-        notes.append(f"small angles: sin q ≈ q, cos q ≈ 1 for {names}")
-        view = view.substitute(note=notes[-1])
-        if result.method == "lagrange":
-            fields = ("T", "U", "B", "C", "G", "tau")
-            new = {f: getattr(result, f).xreplace(subs) for f in fields}
-            new["Jp"] = tuple(m.xreplace(subs) for m in result.Jp)
-            new["Jo"] = tuple(m.xreplace(subs) for m in result.Jo)
-            new["christoffel"] = result.christoffel.xreplace(subs)
-            result = dataclasses.replace(result, view=view, **new)
-        else:
-            program = result.program.propagated(subs).pruned()
-            result = dataclasses.replace(result, view=view, program=program)
-    options = dict(result.options)
-    options["simplified"] = tuple(options.get("simplified", ())) + tuple(notes)
-    return dataclasses.replace(result, options=options)
+    return changes, notes
+
+
+def _rederived(result, view):
+    """``result``'s method (and its Newton-Euler options) applied again to ``view``."""
+    from .lagrange_method import lagrange
+    from .newton_euler_method import newton_euler
+
+    if result.method == "lagrange":
+        return lagrange(view, actuators=result.actuators)
+    keep = {k: result.options[k] for k in ("wrench_form", "regroup") if k in result.options}
+    return newton_euler(view, actuators=result.actuators, **keep)
+
+
+def _small_angles(result, view, joints):
+    """``result`` with sin q_j -> q_j, cos q_j -> 1 for ``joints``, carrying ``view``."""
+    subs = {}
+    for j in joints:
+        subs[sp.sin(view.q[j])] = view.q[j]
+        subs[sp.cos(view.q[j])] = sp.S.One
+    if result.method == "lagrange":
+        fields = ("T", "U", "B", "C", "G", "tau")
+        new = {f: getattr(result, f).xreplace(subs) for f in fields}
+        new["Jp"] = tuple(m.xreplace(subs) for m in result.Jp)
+        new["Jo"] = tuple(m.xreplace(subs) for m in result.Jo)
+        new["christoffel"] = result.christoffel.xreplace(subs)
+        return dataclasses.replace(result, view=view, **new)
+    program = result.program.propagated(subs).pruned()
+    return dataclasses.replace(result, view=view, program=program)
 
 
 @dataclass(frozen=True)
