@@ -58,6 +58,7 @@ def test_tour_dynamics_round_trip_and_closed_forms(tour):
         tour["tau"], tour["B"] @ tour["qdd"] + tour["rigid"][0], rtol=1e-12, atol=1e-12
     )
     np.testing.assert_allclose(tour["C"], 0.0, atol=0)  # q̇ = 0
+    np.testing.assert_allclose(tour["G"], tour["rigid"][0], rtol=1e-12, atol=1e-12)  # G alone
     force = np.array([0, 0, -10.0, 0, 0, 0])
     hold = tour["J"].T @ force + tour["rigid"][0]  # the push and the arm's weight
     np.testing.assert_allclose(tour["hold"], hold, rtol=1e-12, atol=1e-12)
