@@ -137,9 +137,12 @@ def test_each_option_means_what_robodyn_simplified_means(options, rng):
 
 def test_simplify_checks_its_options_as_simplified_does(puma):
     model, exact = puma
-    for bad in ({"drop_friction": "yes"}, {"drop_bodies_below": -1.0}, {"drop_inertia_below": "x"}):
-        name = next(iter(bad))
+    for name, bad in (
+        ("drop_friction", "yes"),
+        ("drop_bodies_below", -1.0),
+        ("drop_inertia_below", "x"),
+    ):
         with pytest.raises(ValueError, match=name):
-            simplify(exact, **bad)
+            simplify(exact, **{name: bad})
         with pytest.raises(ValueError, match=name):
-            robodyn.simplified(model, **bad)
+            robodyn.simplified(model, **{name: bad})
