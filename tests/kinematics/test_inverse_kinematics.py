@@ -15,7 +15,8 @@ from scipy.spatial.transform import Rotation
 import robodyn
 from conftest import JIT_DISABLED
 from random_models import random_model
-from robodyn.kinematics.inverse import REASONS, IKResult, _log3, inverse_kinematics
+from robodyn.kinematics._ik_kernels import _log3
+from robodyn.kinematics.inverse import REASONS, IKResult, inverse_kinematics
 from robodyn.spatial import rot_z, transform
 
 N_TARGETS = 30 if JIT_DISABLED else 1000
