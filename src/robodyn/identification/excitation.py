@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.optimize
 
+from .._validate import positive_float, positive_int
 from ..model import Model
 from ..motion.trajectory import Trajectory
 from .base import BaseParameters, base_parameters
@@ -115,6 +116,24 @@ def regressor_condition(
     return float(s[0] / s[-1]) if s[-1] > 0 else float("inf")
 
 
+# Guards a division or a logarithm against 0 (float64's smallest normal is 2.2e-308).
+_TINY = 1e-300
+# Default optimisation samples: at least 64, 16 per cycle of the highest harmonic, and
+# twice as many regressor rows (samples · n) as base parameters r.
+_MIN_SAMPLES, _SAMPLES_PER_HARMONIC, _ROWS_PER_PARAMETER = 64, 16, 2
+# The limit-scaling grid: 64 points per cycle of the highest harmonic (at least 256). A
+# sinusoid's peak falls at most half a spacing off the grid, a relative error of
+# 1 − cos(π/64) = 1.2e-3, far below the default margin 0.05.
+_GRID_MIN, _GRID_PER_HARMONIC = 256, 64
+# The offset q_j0 = mid + _OFFSET_SPAN · half · sin(x): the middle half of the range.
+_OFFSET_SPAN = 0.5
+# Forward-difference gradient: relative step 1e-6, between √ε = 1.5e-8 (round-off) and
+# the kinks of the limit scaling, which a larger step would straddle more often.
+_FD_STEP = 1e-6
+# A restart of L-BFGS-B is kept only if it lowers log cond(W) by more than this.
+_IMPROVEMENT = 1e-4
+
+
 def _limit(value, default, name, n):
     v = default if value is None else np.asarray(value, dtype=np.float64)
     v = np.broadcast_to(np.asarray(v, dtype=np.float64), (n,)).copy()
@@ -124,6 +143,128 @@ def _limit(value, default, name, n):
             f"none where it is inf), got {v}"
         )
     return v
+
+
+def _position_range(model, q_min, q_max, margin):
+    """(mid, half) (n,) of the position range, the half-range shrunk by ``margin``."""
+    n = model.n
+    lo = np.broadcast_to(np.asarray(model.q_min if q_min is None else q_min, float), (n,))
+    hi = np.broadcast_to(np.asarray(model.q_max if q_max is None else q_max, float), (n,))
+    if not (np.isfinite(lo).all() and np.isfinite(hi).all() and (hi > lo).all()):
+        raise ValueError(
+            f"q_min and q_max must be finite with q_min < q_max for every joint (the model "
+            f"gives inf where unlimited: pass q_min, q_max), got {lo}, {hi}"
+        )
+    return 0.5 * (hi + lo), 0.5 * (hi - lo) * (1 - margin)
+
+
+def _base_of(model, base):
+    """``base`` checked against the model, or ``base_parameters(model)``."""
+    if base is None:
+        return base_parameters(model)
+    if (
+        base.matrix.shape[1] != parameter_count(model, actuators=base.actuators)
+        or base.model_name != model.name
+    ):
+        raise ValueError(f"base (of model {base.model_name!r}) does not belong to {model.name!r}")
+    return base
+
+
+@dataclass(frozen=True, eq=False)
+class _Problem:
+    """The optimisation of excitation_trajectory: raw vectors x (K, 2 n L + n) to
+    coefficients scaled into the limits, and log cond(W) of their regressor."""
+
+    model: Model
+    base: BaseParameters
+    harmonics: int
+    mid: np.ndarray  # (n,) centre of the position range
+    half: np.ndarray  # (n,) half-range, shrunk by the margin
+    vel: np.ndarray  # (n,) |q̇| bound, shrunk
+    acc: np.ndarray  # (n,) |q̈| bound, shrunk
+    omega: float  # 2π f, rad/s
+    t_opt: np.ndarray  # samples of one period where cond(W) is evaluated
+    t_grid: np.ndarray  # dense grid of one period where the limits are checked
+    scaled: bool
+
+    def shape(self, x):
+        """Scaled coefficients a, b (K, n, L) and offsets (K, n) of raw vectors x."""
+        k, n, L = x.shape[0], self.model.n, self.harmonics
+        a = x[:, : n * L].reshape(k, n, L)
+        b = x[:, n * L : 2 * n * L].reshape(k, n, L)
+        mid, half = self.mid, self.half
+        off = mid + _OFFSET_SPAN * half * np.sin(x[:, 2 * n * L :])
+        u, ud, udd = _series(a, b, np.zeros((k, n)), self.omega, self.t_grid)
+        s = np.minimum.reduce(
+            [
+                (mid + half - off) / np.maximum(u.max(axis=1), _TINY),
+                (off - (mid - half)) / np.maximum(-u.min(axis=1), _TINY),
+                self.vel / np.maximum(np.abs(ud).max(axis=1), _TINY),
+                self.acc / np.maximum(np.abs(udd).max(axis=1), _TINY),
+            ]
+        )  # each joint's series scaled to just reach its first limit
+        return a * s[..., None], b * s[..., None], off
+
+    def log_cond(self, x):
+        """log cond(W) (K,) of the raw vectors x (K, dim), from the eigenvalues of WᵀW."""
+        a, b, off = self.shape(x)
+        q, qd, qdd = _series(a, b, off, self.omega, self.t_opt)
+        base = self.base
+        w = base.regressor(regressor(self.model, q, qd, qdd, actuators=base.actuators))
+        w = w.reshape(x.shape[0], -1, base.count)
+        gram = np.swapaxes(w, -1, -2) @ w
+        if self.scaled:
+            d = 1.0 / np.sqrt(np.maximum(np.diagonal(gram, axis1=1, axis2=2), _TINY))
+            gram = gram * d[:, :, None] * d[:, None, :]
+        lam = np.linalg.eigvalsh(gram)
+        return 0.5 * (np.log(np.maximum(lam[:, -1], _TINY)) - np.log(np.maximum(lam[:, 0], _TINY)))
+
+    def objective(self, x):
+        """(log cond(W), its forward-difference gradient) at x (dim,): one batched call."""
+        step = _FD_STEP * np.maximum(1.0, np.abs(x))
+        f = self.log_cond(np.vstack([x, x + np.diag(step)]))
+        return f[0], (f[1:] - f[0]) / step
+
+
+def _random_start(seed, n, L) -> np.ndarray:
+    """Raw starting vector: normal coefficients falling off as 1/l, uniform offsets."""
+    rng = np.random.default_rng(seed)
+    return np.concatenate(
+        [
+            (rng.normal(size=(2, n, L)) / np.arange(1, L + 1)).reshape(-1),
+            rng.uniform(-1.0, 1.0, size=n),
+        ]
+    )
+
+
+def _minimise(problem: _Problem, x0, iterations: int):
+    """L-BFGS-B from x0, restarted while it improves (the limit scaling has kinks where
+    it stops); returns (best x, iterations done)."""
+    x, done = x0, 0
+    if iterations == 0:
+        return x, done
+    best = problem.log_cond(x0[None])[0]
+    while done < iterations:
+        sol = scipy.optimize.minimize(
+            problem.objective,
+            x,
+            jac=True,
+            method="L-BFGS-B",
+            options={"maxiter": iterations - done},
+        )
+        done += max(int(sol.nit), 1)
+        if not sol.fun < best - _IMPROVEMENT:
+            break
+        x, best = sol.x, sol.fun
+    return x, done
+
+
+def _samples(samples, r, n, L) -> int:
+    if samples is None:
+        return max(_MIN_SAMPLES, _SAMPLES_PER_HARMONIC * L, math.ceil(_ROWS_PER_PARAMETER * r / n))
+    if not isinstance(samples, (int, np.integer)) or samples * n <= r:
+        raise ValueError(f"samples must be an integer > r / n = {r / n:g}, got {samples!r}")
+    return int(samples)
 
 
 def excitation_trajectory(
@@ -170,115 +311,44 @@ def excitation_trajectory(
     gradient (PUMA 560, L = 3, 30 iterations: about 4 s on two cores).
     """
     n = model.n
-    for name, v in (("frequency", frequency), ("rate", rate)):
-        if not (np.isfinite(v) and v > 0):
-            raise ValueError(f"{name} must be a positive number, got {v!r}")
-    if not isinstance(harmonics, (int, np.integer)) or harmonics < 1:
-        raise ValueError(f"harmonics must be a positive integer, got {harmonics!r}")
-    if not isinstance(iterations, (int, np.integer)) or iterations < 0:
-        raise ValueError(f"iterations must be an integer >= 0, got {iterations!r}")
-    if not 0 <= margin < 1:
+    frequency = positive_float(frequency, "frequency")
+    rate = positive_float(rate, "rate")
+    L = positive_int(harmonics, "harmonics")
+    iterations = positive_int(iterations, "iterations", minimum=0)
+    margin = positive_float(margin, "margin", allow_zero=True)
+    if not margin < 1:
         raise ValueError(f"margin must be in [0, 1), got {margin!r}")
-    duration = 1.0 / frequency if duration is None else duration
-    if not (np.isfinite(duration) and duration > 0):
-        raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
-    acc = _limit(acceleration_limit, None, "acceleration_limit", n) * (1 - margin)
-    vel = _limit(velocity_limit, model.velocity_limit, "velocity_limit", n) * (1 - margin)
-    lo = np.broadcast_to(np.asarray(model.q_min if q_min is None else q_min, float), (n,))
-    hi = np.broadcast_to(np.asarray(model.q_max if q_max is None else q_max, float), (n,))
-    if not (np.isfinite(lo).all() and np.isfinite(hi).all() and (hi > lo).all()):
-        raise ValueError(
-            f"q_min and q_max must be finite with q_min < q_max for every joint (the model "
-            f"gives inf where unlimited: pass q_min, q_max), got {lo}, {hi}"
-        )
-    half = 0.5 * (hi - lo) * (1 - margin)
-    mid = 0.5 * (hi + lo)
-    if base is None:
-        base = base_parameters(model)
-    elif (
-        base.matrix.shape[1] != parameter_count(model, actuators=base.actuators)
-        or base.model_name != model.name
-    ):
-        raise ValueError(f"base (of model {base.model_name!r}) does not belong to {model.name!r}")
-    r = base.count
-    L = int(harmonics)
-    if samples is None:
-        samples = max(64, 16 * L, math.ceil(2 * r / n))
-    if not isinstance(samples, (int, np.integer)) or samples * n <= r:
-        raise ValueError(f"samples must be an integer > r / n = {r / n:g}, got {samples!r}")
-    omega = 2 * np.pi * frequency
     period = 1.0 / frequency
-    t_opt = np.arange(samples) * (period / samples)
-    t_grid = np.arange(max(256, 64 * L)) * (period / max(256, 64 * L))
-
-    def shape(x):
-        """Scaled coefficients (K, n, L) ×2 and offsets (K, n) of raw vectors x (K, dim)."""
-        k = x.shape[0]
-        a = x[:, : n * L].reshape(k, n, L)
-        b = x[:, n * L : 2 * n * L].reshape(k, n, L)
-        off = mid + 0.5 * half * np.sin(x[:, 2 * n * L :])
-        u, ud, udd = _series(a, b, np.zeros((k, n)), omega, t_grid)
-        tiny = 1e-300
-        s = np.minimum.reduce(
-            [
-                (mid + half - off) / np.maximum(u.max(axis=1), tiny),
-                (off - (mid - half)) / np.maximum(-u.min(axis=1), tiny),
-                vel / np.maximum(np.abs(ud).max(axis=1), tiny),
-                acc / np.maximum(np.abs(udd).max(axis=1), tiny),
-            ]
-        )
-        return a * s[..., None], b * s[..., None], off
-
-    def log_cond(x):
-        a, b, off = shape(x)
-        q, qd, qdd = _series(a, b, off, omega, t_opt)
-        w = base.regressor(regressor(model, q, qd, qdd, actuators=base.actuators))
-        w = w.reshape(x.shape[0], -1, r)
-        gram = np.swapaxes(w, -1, -2) @ w
-        if scaled:
-            d = 1.0 / np.sqrt(np.maximum(np.diagonal(gram, axis1=1, axis2=2), 1e-300))
-            gram = gram * d[:, :, None] * d[:, None, :]
-        lam = np.linalg.eigvalsh(gram)
-        return 0.5 * (
-            np.log(np.maximum(lam[:, -1], 1e-300)) - np.log(np.maximum(lam[:, 0], 1e-300))
-        )
-
-    def fun(x):
-        step = 1e-6 * np.maximum(1.0, np.abs(x))
-        xs = np.vstack([x, x + np.diag(step)])
-        f = log_cond(xs)
-        return f[0], (f[1:] - f[0]) / step
-
-    rng = np.random.default_rng(seed)
-    x0 = np.concatenate(
-        [
-            (rng.normal(size=(2, n, L)) / np.arange(1, L + 1)).reshape(-1),
-            rng.uniform(-1.0, 1.0, size=n),
-        ]
+    duration = period if duration is None else positive_float(duration, "duration")
+    mid, half = _position_range(model, q_min, q_max, margin)
+    base = _base_of(model, base)
+    samples = _samples(samples, base.count, n, L)
+    grid = max(_GRID_MIN, _GRID_PER_HARMONIC * L)
+    problem = _Problem(
+        model=model,
+        base=base,
+        harmonics=L,
+        mid=mid,
+        half=half,
+        vel=_limit(velocity_limit, model.velocity_limit, "velocity_limit", n) * (1 - margin),
+        acc=_limit(acceleration_limit, None, "acceleration_limit", n) * (1 - margin),
+        omega=2 * np.pi * frequency,
+        t_opt=np.arange(samples) * (period / samples),
+        t_grid=np.arange(grid) * (period / grid),
+        scaled=scaled,
     )
-    x = x0
-    done = 0
-    if iterations > 0:
-        best = log_cond(x0[None])[0]
-        while done < iterations:  # restarts: the limit scaling has kinks L-BFGS-B stops at
-            sol = scipy.optimize.minimize(
-                fun, x, jac=True, method="L-BFGS-B", options={"maxiter": iterations - done}
-            )
-            done += max(int(sol.nit), 1)
-            if sol.fun < best - 1e-4:
-                x, best = sol.x, sol.fun
-            else:
-                break
-    a, b, off = (v[0] for v in shape(x[None]))
+    x0 = _random_start(seed, n, L)
+    x, done = _minimise(problem, x0, iterations)
+    a, b, off = (v[0] for v in problem.shape(x[None]))
     traj = fourier_trajectory(a, b, off, frequency, duration, rate)
-    a0, b0, off0 = (v[0] for v in shape(x0[None]))
+    a0, b0, off0 = (v[0] for v in problem.shape(x0[None]))
     start = fourier_trajectory(a0, b0, off0, frequency, duration, rate)
     return Excitation(
         trajectory=traj,
         a=a,
         b=b,
         offset=off,
-        frequency=float(frequency),
+        frequency=frequency,
         condition_number=regressor_condition(
             model, traj.q, traj.qd, traj.qdd, base=base, scaled=scaled
         ),
