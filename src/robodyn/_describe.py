@@ -44,8 +44,10 @@ def bounded(values, bound, where: str, what: str) -> None:
 def float_array(value, shape, where: str) -> np.ndarray:
     """``value`` as a new float64 array of ``shape``; ``ModelError`` naming ``where``.
 
-    Complex numbers, bools and strings are refused rather than coerced.
+    Complex numbers, bools, strings and masked arrays are refused rather than coerced.
     """
+    if isinstance(value, np.ma.MaskedArray):
+        raise ModelError(f"{where}: a masked array cannot be honoured; give plain numbers")
     try:
         a = np.array(value)
     except (TypeError, ValueError):
@@ -109,9 +111,10 @@ def check_limits(model_name, names, q_min, q_max, velocity_limit, effort_limit):
     qmin = limits(q_min, -np.inf, "q_min")
     qmax = limits(q_max, np.inf, "q_max")
     for i in range(n):
-        if qmin[i] > qmax[i]:
+        if qmin[i] > qmax[i] or qmin[i] == np.inf or qmax[i] == -np.inf:
             raise ModelError(
-                f"joint {names[i]!r}: lower limit {qmin[i]} above upper limit {qmax[i]}"
+                f"joint {names[i]!r}: lower limit q_min={qmin[i]} above upper limit "
+                f"q_max={qmax[i]} (or an infinite limit on the wrong side)"
             )
     vlim = limits(velocity_limit, np.inf, "velocity_limit")
     elim = limits(effort_limit, np.inf, "effort_limit")

@@ -116,7 +116,9 @@ class ModelBuilder:
             parent=self._joint_ref(parent, where),
             kind=_KINDS[kind],
             axis=_float_array(axis, (3,), f"{where} axis"),
-            placement=np.eye(4) if placement is None else _check_transform(placement, where),
+            placement=np.eye(4)
+            if placement is None
+            else _check_transform(placement, f"{where} placement"),
             mass=float(_float_array(mass, (), f"{where} mass")),
             com=_float_array(com, (3,), f"{where} com"),
             inertia=np.zeros((3, 3))

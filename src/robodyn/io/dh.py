@@ -85,6 +85,8 @@ _SCALARS = (
 
 def _real(value, where: str, field: str, shape=()):
     """``value`` as float64 of ``shape``; ModelError naming the row and the field."""
+    if isinstance(value, np.ma.MaskedArray):
+        raise ModelError(f"{where}: {field} is a masked array; a mask cannot be honoured")
     try:
         a = np.asarray(value)
         ok = a.dtype.kind in "iuf" and a.shape == shape
@@ -194,10 +196,7 @@ def from_dh(
                 f"{where}: d is the joint variable of a prismatic row; give its constant "
                 f"part as offset={r.d!r}"
             )
-        vals = (r.a, r.alpha, r.d, r.theta, r.offset)
-        if not all(np.isfinite(v) for v in vals):
-            raise ModelError(f"{where}: DH parameters must be finite, got {vals}")
-        _bounded_row(r, where)
+        _bounded_row(r, where)  # finite, each field named
         theta0 = r.offset if r.kind == "revolute" else r.theta
         d0 = r.d if r.kind == "revolute" else r.offset
         parent = i - 1 if r.parent == -2 else r.parent
