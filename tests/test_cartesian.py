@@ -75,10 +75,10 @@ def test_unreachable_ellipse_is_a_clear_error():
     [
         (dict(period=1.0, peak_acceleration=10.0), "exactly one of period"),
         (dict(), "exactly one of period"),
-        (dict(period=-1.0), "period must be positive"),
+        (dict(period=-1.0), "period must be a positive finite number, got -1.0"),
         (dict(period=1.0, plane="ab"), "plane must be one of"),
         (dict(period=1.0, axes=(0.1, -0.1)), "axes must be two positive"),
-        (dict(period=1.0, cycles=0), "cycles must be a positive integer"),
+        (dict(period=1.0, cycles=0), "cycles must be an integer >= 1, got 0"),
     ],
 )
 def test_bad_ellipse_arguments(kwargs, message):

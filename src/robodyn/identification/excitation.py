@@ -87,9 +87,9 @@ def fourier_trajectory(a, b, offset, frequency: float, duration: float, rate: fl
         raise ValueError(f"a and b must have the same shape (n, L >= 1), got {a.shape}, {b.shape}")
     if off.shape != (a.shape[0],):
         raise ValueError(f"offset must have shape ({a.shape[0]},), got {off.shape}")
-    for name, v in (("frequency", frequency), ("duration", duration), ("rate", rate)):
-        if not (np.isfinite(v) and v > 0):
-            raise ValueError(f"{name} must be a positive number, got {v!r}")
+    frequency = positive_float(frequency, "frequency")
+    duration = positive_float(duration, "duration")
+    rate = positive_float(rate, "rate")
     if not (np.isfinite(a).all() and np.isfinite(b).all() and np.isfinite(off).all()):
         raise ValueError("a, b and offset must be finite")
     t = np.arange(math.floor(duration * rate + 1e-9) + 1) / rate

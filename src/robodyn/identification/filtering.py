@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.signal
 
+from .._validate import positive_int
 from ..motion.trajectory import Trajectory
 
 __all__ = ["Measurements", "filter_measurements"]
@@ -91,8 +92,7 @@ def filter_measurements(
     step = dt.mean() if dt.size else 0.0
     if not step > 0 or np.abs(dt - step).max() > 1e-6 * step:
         raise ValueError("t must be strictly increasing and uniformly spaced (relative 1e-6)")
-    if not isinstance(order, (int, np.integer)) or order < 1:
-        raise ValueError(f"order must be a positive integer, got {order!r}")
+    order = positive_int(order, "order")
     nyquist = 0.5 / step
     cuts = {"cutoff_hz": cutoff_hz}
     if tau_cutoff_hz is not None:

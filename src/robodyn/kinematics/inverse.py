@@ -77,6 +77,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate
+from .._validate import positive_float, positive_int
 from ..model import REVOLUTE
 from ._ik_kernels import _CONVERGED, _ik_batch, _target_defects
 
@@ -199,25 +200,6 @@ def _setup(model) -> _Setup:
         return st
 
 
-def _positive_int(value, name: str, minimum: int) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    if value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
-
-
-def _positive_float(value, name: str, allow_zero: bool) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v < 0.0 or (v == 0.0 and not allow_zero):
-        bound = ">= 0" if allow_zero else "> 0"
-        raise ValueError(f"{name} must be a finite number {bound}, got {value!r}")
-    return v
-
-
 def inverse_kinematics(
     model,
     target_pose,
@@ -268,10 +250,10 @@ def inverse_kinematics(
     """
     k = model.frame_index(frame)
     targets, lead_t = _targets(target_pose, position_only)
-    tol = _positive_float(tol, "tol", allow_zero=True)
-    damping = _positive_float(damping, "damping", allow_zero=False)
-    max_iterations = _positive_int(max_iterations, "max_iterations", 1)
-    restarts = _positive_int(restarts, "restarts", 0)
+    tol = positive_float(tol, "tol", allow_zero=True)
+    damping = positive_float(damping, "damping")
+    max_iterations = positive_int(max_iterations, "max_iterations")
+    restarts = positive_int(restarts, "restarts", minimum=0)
     n = model.n
     st = _setup(model)
     if q0 is None:

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validate import positive_float, positive_int
 from ..kinematics.forward import frame_pose
 from ..kinematics.inverse import inverse_kinematics
 from ..kinematics.jacobians import jacobian
@@ -175,15 +176,11 @@ def ellipse(
     if (period is None) == (peak_acceleration is None):
         raise ValueError("give exactly one of period (s) and peak_acceleration (m/s²)")
     if period is not None:
-        if not period > 0:
-            raise ValueError(f"period must be positive, got {period!r}")
-        w = 2 * np.pi / period
+        w = 2 * np.pi / positive_float(period, "period")
     else:
-        if not peak_acceleration > 0:
-            raise ValueError(f"peak_acceleration must be positive, got {peak_acceleration!r}")
+        peak_acceleration = positive_float(peak_acceleration, "peak_acceleration")
         w = np.sqrt(peak_acceleration / max(a, b))
-    if int(cycles) != cycles or cycles < 1:
-        raise ValueError(f"cycles must be a positive integer, got {cycles!r}")
+    cycles = positive_int(cycles, "cycles")
     duration = cycles * 2 * np.pi / w
     count = max(round(float(duration * rate)), 8)
     t = np.arange(count) * (duration / count)  # whole periods: the last sample wraps

@@ -16,6 +16,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._validate import positive_float
+
 __all__ = [
     "Trajectory",
     "check_limits",
@@ -63,10 +65,8 @@ class Trajectory:
 
 
 def _times(duration: float, rate: float) -> np.ndarray:
-    if not (np.isfinite(duration) and duration > 0):
-        raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
-    if not (np.isfinite(rate) and rate > 0):
-        raise ValueError(f"rate must be a positive number of samples per second, got {rate!r}")
+    duration = positive_float(duration, "duration")
+    rate = positive_float(rate, "rate")
     count = int(np.floor(duration * rate + 1e-9)) + 1
     if count > 50_000_000:
         raise ValueError(f"{count} samples ({duration} s at {rate} Hz) is too many")
