@@ -254,6 +254,12 @@ def test_controller_arguments_are_checked(puma):
         GravityCompensatedPD("puma", 1.0, 1.0, traj)
     with pytest.raises(ValueError, match="integral_limit"):
         PID(1.0, 1.0, 1.0, [0.0], integral_limit=0.0)
+    # At 641f096 a bool was taken as the gain 1.0 and a string escaped NumPy's message.
+    for bad in (True, "abc", None, [True]):
+        with pytest.raises(ValueError, match=r"^kp must be a number >= 0 or one per joint"):
+            PD(bad, 1.0, [0.0])
+        with pytest.raises(ValueError, match=r"^integral_limit must be a number > 0"):
+            PID(1.0, 1.0, 1.0, [0.0], integral_limit=bad)
 
 
 # --------------------------------------------------------------------------- compare

@@ -249,12 +249,31 @@ class Reference:
         return tuple(np.array([r[i] for r in rows]).reshape(-1, self.n) for i in range(3))
 
 
-def _gain(value, n, name) -> np.ndarray:
-    g = np.asarray(value, dtype=np.float64)
-    if g.ndim == 0:
-        g = np.full(n, float(g))
+def _numbers(value, n, name, what) -> np.ndarray:
+    """``value`` as a float64 (n,) array: a number spread over the joints, or n numbers;
+    bools, strings and non-numbers are refused by name."""
+    if np.ndim(value) == 0:
+        if isinstance(value, (bool, np.bool_, str, bytes)):
+            raise ValueError(f"{name} must be {what}, got {value!r}")
+        try:
+            return np.full(n, float(value))
+        except (TypeError, ValueError):
+            raise ValueError(f"{name} must be {what}, got {value!r:.80}") from None
+    try:
+        raw = np.asarray(value)
+        g = raw.astype(np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be {what}, got {value!r:.80}") from None
+    if raw.dtype.kind not in "iuf":
+        raise ValueError(f"{name} must be {what}, got an array of {raw.dtype}")
     if g.shape != (n,):
         raise ValueError(f"{name} must be a number or have shape ({n},), got shape {g.shape}")
+    return g
+
+
+def _gain(value, n, name) -> np.ndarray:
+    """A gain (n,): finite and >= 0, given as one number or per joint."""
+    g = _numbers(value, n, name, "a number >= 0 or one per joint")
     if not np.isfinite(g).all() or np.any(g < 0):
         raise ValueError(f"{name} must be finite and >= 0, got {g}")
     return g
@@ -323,9 +342,8 @@ class PID:
         self.kp = _gain(kp, self.n, "kp")
         self.ki = _gain(ki, self.n, "ki")
         self.kd = _gain(kd, self.n, "kd")
-        lim = np.asarray(integral_limit, dtype=np.float64)
-        lim = np.full(self.n, float(lim)) if lim.ndim == 0 else lim
-        if lim.shape != (self.n,) or np.any(np.isnan(lim)) or np.any(lim <= 0):
+        lim = _numbers(integral_limit, self.n, "integral_limit", "a number > 0 (inf: none)")
+        if np.any(np.isnan(lim)) or np.any(lim <= 0):
             raise ValueError(f"integral_limit must be > 0, a number or ({self.n},), got {lim}")
         self.integral_limit = lim
         self.reset()
