@@ -304,5 +304,5 @@ def simulate(
         controller_calls=calls[0],
         limit_violations=limit_report(limits_model, times, Q, V),
         success=success,
-        message=message,
+        reason="completed" if success else message,
     )

@@ -56,7 +56,9 @@ class SimulationResult:
             ``controller.torque``.
         limit_violations: :class:`LimitViolation` records, one per joint and limit
             crossed (empty: the motion stayed within the limits).
-        success, message: the integrator's verdict.
+        success, reason: the integrator's verdict (docs/conventions.md, "Results"):
+            ``success`` True and ``reason`` ``"completed"`` when the motion reached
+            ``t_final`` (a failed integration raises instead).
     """
 
     t: np.ndarray
@@ -75,7 +77,7 @@ class SimulationResult:
     controller_calls: int
     limit_violations: tuple
     success: bool
-    message: str
+    reason: str
 
     @property
     def energy_drift(self) -> float:
