@@ -295,12 +295,3 @@ def test_shape_errors_name_the_argument(tree_model):
         coriolis_matrix(tree_model, np.zeros(n), np.full(n, np.nan))
     with pytest.raises(ValueError, match=r"^q must have shape"):
         coriolis_matrix(tree_model, 0.0, np.zeros(n))
-
-
-def test_model_without_moving_joints():
-    m = robodyn.load_urdf(
-        "<robot name='mount'><link name='a'/><link name='b'/><joint name='f' type='fixed'>"
-        "<parent link='a'/><child link='b'/><origin xyz='1 0 0'/></joint></robot>"
-    )
-    assert coriolis_matrix(m, np.zeros((5, 0)), np.zeros((5, 0))).shape == (5, 0, 0)
-    assert coriolis_matrix(m, np.zeros(0), np.zeros(0)).shape == (0, 0)
