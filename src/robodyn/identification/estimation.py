@@ -43,6 +43,7 @@ import numpy as np
 import scipy.optimize
 
 from .. import _validate
+from .._validate import positive_int
 from ..dynamics.rnea import gravity_vector
 from ..model import Model
 from .base import BaseParameters, base_parameters
@@ -243,8 +244,7 @@ def identify(
             f"{ts.shape[0]} samples give {rows} equations for {r} base parameters; "
             "more samples are needed"
         )
-    if not isinstance(check_samples, (int, np.integer)) or check_samples < 1:
-        raise ValueError(f"check_samples must be a positive integer, got {check_samples!r}")
+    check_samples = positive_int(check_samples, "check_samples")
     w = _weights(weights, ts.shape, n)
     y = base.regressor(regressor(model, qs, qds, qdds, actuators=base.actuators))
     a = y.reshape(rows, r)

@@ -17,6 +17,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from .._validate import positive_float, positive_int
 from .jacobians import jacobian
 
 __all__ = ["condition_number", "is_singular", "manipulability", "mobility", "singular_values"]
@@ -124,10 +125,7 @@ def is_singular(
     Returns:
         ``(...)`` bool (a NumPy bool scalar for one configuration).
     """
-    if isinstance(tol, bool) or not isinstance(tol, (int, float, np.integer, np.floating)):
-        raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
-    if not (np.isfinite(tol) and tol >= 0):
-        raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
+    tol = positive_float(tol, "tol", allow_zero=True)
     s = singular_values(model, q, frame, reference=reference, rows=rows)
     return s[..., -1] <= tol * s[..., 0]
 
@@ -168,8 +166,7 @@ def mobility(bodies: int, joints, *, m: int = 6) -> int:
 
     The true mobility is n minus the rank of the constraint Jacobian at a configuration.
     """
-    if isinstance(bodies, bool) or not isinstance(bodies, (int, np.integer)) or bodies < 1:
-        raise ValueError(f"bodies must be an integer >= 1 (ground included), got {bodies!r}")
+    bodies = positive_int(bodies, "bodies")  # ground included
     if isinstance(m, bool) or m not in (3, 6):
         raise ValueError(f"m must be 6 (spatial) or 3 (planar), got {m!r}")
     if isinstance(joints, Mapping):

@@ -42,6 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._validate import positive_float
 from ..model import REVOLUTE, ModelError
 from .forward import forward_kinematics, frame_pose
 
@@ -302,8 +303,7 @@ def analytic_ik(model, target_pose, frame="tool", *, tol: float = 1e-9) -> Analy
     """
     k = model.frame_index(frame)
     geo = _planar_geometry(model, k)
-    if not (np.isfinite(tol) and tol >= 0):
-        raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
+    tol = positive_float(tol, "tol", allow_zero=True)
     target, reason = _target(geo, target_pose, tol)
     if target is None:
         none = np.empty((0, model.n))

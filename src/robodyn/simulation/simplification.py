@@ -25,6 +25,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .._validate import positive_float, positive_int
 from ..dynamics import gravity_torque, inverse_dynamics, mass_matrix, potential_energy
 from ..dynamics.friction import passive_torque
 from ..model import PRISMATIC, REVOLUTE, Model
@@ -197,8 +198,7 @@ class SmallAngleModel:
         q0 = np.zeros(n) if q_ref is None else np.array(q_ref, dtype=np.float64)
         if q0.shape != (n,) or not np.isfinite(q0).all():
             raise ValueError(f"q_ref must be a finite array of shape ({n},), got {q_ref!r}")
-        if not (np.isfinite(step) and step > 0):
-            raise ValueError(f"step must be a positive number, got {step!r}")
+        step = positive_float(step, "step")
         if v_eps is not None and not (np.isfinite(v_eps) and v_eps > 0):
             raise ValueError(f"v_eps must be None or a positive velocity, got {v_eps!r}")
         self.v_eps = v_eps
@@ -362,10 +362,8 @@ def dynamics_error(
     """
     if not isinstance(model, Model):
         raise ValueError(f"model must be a robodyn.Model, got {type(model).__name__}")
-    if not isinstance(count, (int, np.integer)) or count < 1:
-        raise ValueError(f"count must be a positive integer, got {count!r}")
-    if not (np.isfinite(speed) and speed >= 0):
-        raise ValueError(f"speed must be a finite number >= 0, got {speed!r}")
+    count = positive_int(count, "count")
+    speed = positive_float(speed, "speed", allow_zero=True)
     provider = as_dynamics(approx, actuators=actuators, name="approx")
     if getattr(provider, "n", model.n) != model.n:
         raise ValueError(f"approx has {provider.n} joints, model {model.name!r} has {model.n}")
