@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._validate import positive_float
 from ..dynamics import gravity_torque, mass_matrix
 from ..dynamics.friction import passive_torque
 from ..model import Model
@@ -411,7 +412,7 @@ def lookup_table(
         raise ValueError(f"model must be a robodyn.Model, got {type(model).__name__}")
     if method not in METHODS:
         raise ValueError(f"method must be one of {list(METHODS)}, got {method!r}")
-    if not (np.isfinite(tol) and 0 < tol < 1):
+    if not positive_float(tol, "tol") < 1:
         raise ValueError(f"tol must be in (0, 1), got {tol!r}")
     counts = _grid_counts(model, grid, 3 if method == "cubic" else 2)
     lo, hi, periodic = joint_ranges(model, ranges=ranges)
@@ -423,8 +424,7 @@ def lookup_table(
         and not (np.isfinite(model.q_min[j]) and np.isfinite(model.q_max[j]))
         and j not in given
     }
-    if v_eps is not None and not (np.isfinite(v_eps) and v_eps > 0):
-        raise ValueError(f"v_eps must be None or a positive velocity, got {v_eps!r}")
+    v_eps = None if v_eps is None else positive_float(v_eps, "v_eps")
     table = LookupTable(
         model, method, actuators, coriolis, lo, hi, periodic, counts, tol, seed, unranged, v_eps
     )
