@@ -13,8 +13,10 @@ The targets are plain functions of ``bytes``: ``run.py`` drives them with atheri
 
 from __future__ import annotations
 
+import atexit
 import json
 import os
+import shutil
 import tempfile
 import warnings
 import zlib
@@ -28,6 +30,7 @@ from robodyn.io.dh import load_dh
 _VALUES = (0.0, 1.0, -1.0, 0.5, -2.5, np.pi, 10.0, -100.0, 1e3, 1e-9, 1e6, 1e300)
 
 _TMP = tempfile.mkdtemp(prefix="robodyn-fuzz-")
+atexit.register(shutil.rmtree, _TMP, ignore_errors=True)
 
 
 class Finding(AssertionError):

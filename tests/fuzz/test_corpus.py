@@ -5,6 +5,10 @@ the atheris harness runs (``targets.py``; URDFs by bytes, ``str`` and path). All
 outcomes: finite results, or ``ModelError`` / ``ValueError`` with a message
 (docs/errors.md). Inputs that still break the contract are listed in ``KNOWN`` with
 the defect they show (tracked in the fuzz findings) and run as non-strict xfails.
+
+File names: ``hand-*`` written by hand for one defect class each, ``found-*`` inputs
+with which the fuzzer broke the contract, ``cov-*`` inputs that reached new coverage
+in a 60 s run (``tests/fuzz/run.py``), kept few and small.
 """
 
 from __future__ import annotations

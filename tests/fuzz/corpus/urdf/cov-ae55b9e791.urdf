@@ -1,0 +1,1 @@
+<html><boRARM_LINK5dy/></html>

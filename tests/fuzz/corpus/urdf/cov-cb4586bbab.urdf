@@ -1,0 +1,1 @@
+<!DOCT<linj naGe="a"/></robot>

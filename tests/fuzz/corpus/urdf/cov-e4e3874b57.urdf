@@ -1,0 +1,1 @@
+left_loweshouläerLINK5robot>
