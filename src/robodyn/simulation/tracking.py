@@ -112,33 +112,12 @@ def compare_control(
     Returns:
         A :class:`ControlComparison`; ``print()`` it for the table.
     """
-    if not isinstance(plant, Model):
-        raise ValueError(f"plant must be a robodyn.Model, got {type(plant).__name__}")
-    if not isinstance(trajectory, Trajectory):
-        raise ValueError(f"trajectory must be a Trajectory, got {type(trajectory).__name__}")
-    if trajectory.q.shape[1] != plant.n:
-        raise ValueError(
-            f"trajectory has {trajectory.q.shape[1]} joints, plant {plant.name!r} has {plant.n}"
-        )
-    if trajectory.duration <= 0:
-        raise ValueError("trajectory must last longer than 0 s")
-    if not isinstance(models, Mapping) or not models:
-        raise ValueError("models must be a non-empty mapping {name: model or provider}")
-    if "exact" in models:
-        raise ValueError("models must not contain 'exact': that row is always the plant")
+    _check_inputs(plant, trajectory, models)
     q0 = trajectory.q[0]
     used = choose_v_eps(
         plant, q0, method=method, dt=positive_float(dt, "dt"), v_eps=v_eps, actuators=actuators
     )
-    exact = ModelDynamics(plant, actuators=actuators, v_eps=used)
-    controllers = {"exact": ComputedTorque(exact, kp, kd, trajectory)}
-    for name, m in models.items():
-        provider = (
-            ModelDynamics(m, actuators=actuators, v_eps=used)
-            if isinstance(m, Model)
-            else as_dynamics(m, actuators=actuators, name=f"models[{name!r}]")
-        )
-        controllers[str(name)] = ComputedTorque(provider, kp, kd, trajectory)
+    controllers = _controllers(plant, trajectory, models, kp, kd, actuators, used)
     ref = Reference(trajectory)
     rows = {}
     exact_tau = None
@@ -156,19 +135,55 @@ def compare_control(
             v_eps=0.0 if used is None else used,
             **options,
         )
-        qr, _, _ = ref.sample(res.t)
-        err = np.abs(res.q - qr)
         if exact_tau is None:
             exact_tau = res.tau
-        dtau = res.tau - exact_tau
-        rows[name] = ControlRow(
-            name=name,
-            max_error=err.max(axis=0),
-            rms_error=np.sqrt(np.mean(err**2, axis=0)),
-            max_torque_difference=np.abs(dtau).max(axis=0),
-            rms_torque_difference=np.sqrt(np.mean(dtau**2, axis=0)),
-            rms_torque=np.sqrt(np.mean(res.tau**2, axis=0)),
-            result=res,
-        )
+        rows[name] = _row(name, res, ref, exact_tau)
     first = controllers["exact"]
     return ControlComparison(plant.joint_names, rows, first.kp.copy(), first.kd.copy(), used)
+
+
+def _check_inputs(plant, trajectory, models) -> None:
+    if not isinstance(plant, Model):
+        raise ValueError(f"plant must be a robodyn.Model, got {type(plant).__name__}")
+    if not isinstance(trajectory, Trajectory):
+        raise ValueError(f"trajectory must be a Trajectory, got {type(trajectory).__name__}")
+    if trajectory.q.shape[1] != plant.n:
+        raise ValueError(
+            f"trajectory has {trajectory.q.shape[1]} joints, plant {plant.name!r} has {plant.n}"
+        )
+    if trajectory.duration <= 0:
+        raise ValueError("trajectory must last longer than 0 s")
+    if not isinstance(models, Mapping) or not models:
+        raise ValueError("models must be a non-empty mapping {name: model or provider}")
+    if "exact" in models:
+        raise ValueError("models must not contain 'exact': that row is always the plant")
+
+
+def _controllers(plant, trajectory, models, kp, kd, actuators, v_eps) -> dict:
+    """``{"exact": ..., name: ...}`` computed-torque controllers, the plant's first."""
+    exact = ModelDynamics(plant, actuators=actuators, v_eps=v_eps)
+    controllers = {"exact": ComputedTorque(exact, kp, kd, trajectory)}
+    for name, m in models.items():
+        provider = (
+            ModelDynamics(m, actuators=actuators, v_eps=v_eps)
+            if isinstance(m, Model)
+            else as_dynamics(m, actuators=actuators, name=f"models[{name!r}]")
+        )
+        controllers[str(name)] = ComputedTorque(provider, kp, kd, trajectory)
+    return controllers
+
+
+def _row(name, res, ref, exact_tau) -> ControlRow:
+    """Tracking error (against ``ref``) and torque difference (against ``exact_tau``)."""
+    qr, _, _ = ref.sample(res.t)
+    err = np.abs(res.q - qr)
+    dtau = res.tau - exact_tau
+    return ControlRow(
+        name=name,
+        max_error=err.max(axis=0),
+        rms_error=np.sqrt(np.mean(err**2, axis=0)),
+        max_torque_difference=np.abs(dtau).max(axis=0),
+        rms_torque_difference=np.sqrt(np.mean(dtau**2, axis=0)),
+        rms_torque=np.sqrt(np.mean(res.tau**2, axis=0)),
+        result=res,
+    )
