@@ -400,17 +400,8 @@ def _check_model(where: str, field: str, value, refuse: bool, build) -> None:
 
 
 # Known defects: (builder, field) -> reason; non-strict xfails until they are fixed.
-_B1 = "a non-finite DH parameter: the message names no field (findings B1)"
-_B2 = "a masked array is accepted and its mask ignored (findings B2)"
-_B3 = "q_min=inf: 'lower limit inf above upper limit' names no field (findings B3)"
-_B4 = "placement errors name the joint, not placement; masked accepted (findings B4)"
-KNOWN_FIELDS: dict[tuple[str, str], str] = {
-    **{("from_dh", f): _B1 for f in ("a", "alpha", "d", "offset")},
-    **{("from_dh", f): _B2 for f in ("com", "inertia")},
-    **{("ModelBuilder", f): _B2 for f in ("com", "inertia", "axis")},
-    **{(w, f): _B3 for w in ("from_dh", "ModelBuilder") for f in ("q_min", "q_max")},
-    ("ModelBuilder", "placement"): _B4,
-}
+# (B1-B4 of the findings, fixed on 2026-12-15, were listed here.)
+KNOWN_FIELDS: dict[tuple[str, str], str] = {}
 
 
 def _field_params(where: str, names_):
