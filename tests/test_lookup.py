@@ -251,7 +251,7 @@ def test_small_angle_about_a_reference_configuration(puma, rng):
     dq = 1e-4 * rng.normal(size=6)
     # First order: the error of G is O(|δq|²).
     exact = robodyn.gravity_torque(puma, q_ref + dq)
-    approx = lin.gravity_torque(q_ref + dq) - puma.stiffness * (q_ref + dq - puma.rest)
+    approx = lin.gravity_torque(q_ref + dq)  # G alone: the springs are spring_torque
     assert np.abs(approx - exact).max() < 1e-6
     np.testing.assert_allclose(lin.gravity_stiffness, lin.gravity_stiffness.T, rtol=0, atol=0)
     # Its potential's gradient is its gravity torque.

@@ -14,15 +14,25 @@ The controllers here follow a **reference**: a :class:`robodyn.trajectory.Trajec
 are ``e = q_d − q`` and ``ė = qd_d − q̇``; gains are numbers or (n,) vectors (one per
 joint, a diagonal gain matrix).
 
-The model-based controllers take a **dynamics provider**: any object with the four
+The model-based controllers take a **dynamics provider**: any object with the five
 methods below, which mean what robodyn's functions of the same name mean for a model
-(lectures: ``Γ = B(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇)``), each for one state ``(n,)`` or
-a batch ``(..., n)``:
+(lectures: ``Γ = B(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇) + K (q − q_rest)``), each for one
+state ``(n,)`` or a batch ``(..., n)``:
 
-- ``mass_matrix(q) -> (..., n, n)``: B(q);
-- ``nonlinear_effects(q, qd) -> (..., n)``: C(q, q̇) q̇ + G(q) (+ friction and springs);
-- ``gravity_torque(q) -> (..., n)``: G(q) (+ springs), the torque that holds q still;
-- ``inverse_dynamics(q, qd, qdd) -> (..., n)``: B(q) q̈ + nonlinear_effects(q, q̇).
+- ``mass_matrix(q) -> (..., n, n)``: B(q) (:func:`robodyn.mass_matrix`);
+- ``nonlinear_effects(q, qd) -> (..., n)``: C(q, q̇) q̇ + G(q) (+ friction and springs)
+  (:func:`robodyn.nonlinear_effects`);
+- ``gravity_torque(q) -> (..., n)``: G(q), gravity alone (:func:`robodyn.gravity_torque`);
+- ``spring_torque(q) -> (..., n)``: the joint springs K (q − q_rest), zero without the
+  actuators (:func:`robodyn.identification.spring_torque`);
+- ``inverse_dynamics(q, qd, qdd) -> (..., n)``: B(q) q̈ + nonlinear_effects(q, q̇)
+  (:func:`robodyn.inverse_dynamics`).
+
+The torque that holds a provider still at q is ``gravity_torque(q) + spring_torque(q)``
+(= ``nonlinear_effects(q, 0)``): G is gravity, the spring is K, two terms as in the
+torque report. The spring is its own method rather than hidden in G so that each
+method means what the function of the same name means, and so that
+:class:`GravityCompensatedPD` states what it compensates.
 
 A :class:`robodyn.Model` is turned into one by :class:`ModelDynamics` (done
 automatically by :func:`as_dynamics`); simplified models
@@ -38,7 +48,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..dynamics import inverse_dynamics, mass_matrix
+from ..dynamics import gravity_torque, inverse_dynamics, mass_matrix
 from ..dynamics.friction import coulomb_torque, passive_torque
 from ..model import Model
 from ..motion.trajectory import Trajectory
@@ -56,7 +66,25 @@ __all__ = [
     "passive_torque",
 ]
 
-_PROVIDER_METHODS = ("mass_matrix", "nonlinear_effects", "gravity_torque", "inverse_dynamics")
+_PROVIDER_METHODS = (
+    "mass_matrix",
+    "nonlinear_effects",
+    "gravity_torque",
+    "spring_torque",
+    "inverse_dynamics",
+)
+
+
+def _joint_springs(model: Model, q, actuators: bool = True) -> np.ndarray:
+    """The joint springs' torque K (q − q_rest) ``(..., n)`` (N·m, N) of ``model`` at
+    ``q`` ``(..., n)``; zeros when ``actuators`` is False (the rigid bodies alone).
+
+    Exact and joint-local: the providers compute it analytically, never tabulate it.
+    """
+    qa = np.asarray(q, dtype=np.float64)
+    if not actuators:
+        return np.zeros(qa.shape)
+    return model.stiffness * (qa - model.rest)
 
 
 def _without_coulomb(model: Model) -> Model:
@@ -75,7 +103,8 @@ class ModelDynamics:
     recursive algorithms: RNEA for ``inverse_dynamics``, ``nonlinear_effects`` and
     ``gravity_torque``, CRBA for ``mass_matrix``), with the same ``actuators`` flag:
     rotor inertia N² I_m in B, viscous and Coulomb friction and springs in the other
-    terms.
+    terms. ``gravity_torque`` is G(q) alone (:func:`robodyn.gravity_torque`), the
+    springs are ``spring_torque``.
 
     ``v_eps`` (rad/s, m/s; ``None``: exact) replaces the Coulomb law ``sign(q̇)`` by
     ``tanh(q̇ / v_eps)`` (:func:`coulomb_torque`), the regularisation
@@ -112,10 +141,12 @@ class ModelDynamics:
         return self.inverse_dynamics(q, qd, np.zeros(qa.shape))
 
     def gravity_torque(self, q) -> np.ndarray:
-        """G(q) (+ springs K (q − q_rest)), ``(..., n)``."""
-        qa = np.asarray(q, dtype=np.float64)
-        zero = np.zeros(qa.shape)
-        return inverse_dynamics(self.model, q, zero, zero, actuators=self.actuators)
+        """G(q), gravity alone (no springs), ``(..., n)``."""
+        return gravity_torque(self.model, q)
+
+    def spring_torque(self, q) -> np.ndarray:
+        """The joint springs K (q − q_rest) ``(..., n)`` (zeros without ``actuators``)."""
+        return _joint_springs(self.model, q, self.actuators)
 
     def mass_matrix(self, q) -> np.ndarray:
         """B(q) ``(..., n, n)`` (with the armature N² I_m if ``actuators``)."""
@@ -124,7 +155,7 @@ class ModelDynamics:
 
 def as_dynamics(model, *, actuators: bool = True, name: str = "model"):
     """A dynamics provider for ``model``: a Model is wrapped in :class:`ModelDynamics`,
-    an object with the provider's four methods is returned as it is.
+    an object with the provider's five methods is returned as it is.
 
     Raises ``ValueError`` naming ``name`` for anything else.
     """
@@ -371,13 +402,16 @@ class PID:
 
 
 class GravityCompensatedPD:
-    """PD plus the model's gravity torque at the measured q: ``τ = K_p e + K_d ė + Ĝ(q)``.
+    """PD plus the model's holding torque at the measured q:
+    ``τ = K_p e + K_d ė + Ĝ(q) + K̂ (q − q_rest)``.
 
-    Exact gravity compensation makes a set point globally asymptotically stable for any
-    positive gains (Takegaki & Arimoto 1981, doi:10.1115/1.3139651).
+    The compensated term is the gradient of the potential energy, gravity and joint
+    springs both (the provider's ``gravity_torque`` plus ``spring_torque``): exact
+    compensation makes a set point globally asymptotically stable for any positive
+    gains (Takegaki & Arimoto 1981, doi:10.1115/1.3139651).
 
     Args:
-        model: a :class:`robodyn.Model` or a dynamics provider (its ``gravity_torque``).
+        model: a :class:`robodyn.Model` or a dynamics provider.
         kp, kd: gains as for :class:`PD`.
         reference: the desired motion.
         actuators: used when ``model`` is a Model (see :class:`ModelDynamics`).
@@ -389,7 +423,8 @@ class GravityCompensatedPD:
     def torque(self, t, q, qd) -> np.ndarray:
         """Commanded torque (n,)."""
         qr, qdr, _ = self.reference(t)
-        return self.kp * (qr - q) + self.kd * (qdr - qd) + self.dynamics.gravity_torque(q)
+        hold = self.dynamics.gravity_torque(q) + self.dynamics.spring_torque(q)
+        return self.kp * (qr - q) + self.kd * (qdr - qd) + hold
 
 
 class ComputedTorque:

@@ -28,6 +28,7 @@ from ..dynamics import gravity_torque, mass_matrix
 from ..dynamics.friction import passive_torque
 from ..model import Model
 from ._lookup_kernels import interpolate, pack_groups
+from .control import _joint_springs
 from .simplification import DynamicsError, dynamics_error, joint_ranges
 
 __all__ = ["LookupTable", "TableGroup", "lookup_table"]
@@ -169,7 +170,9 @@ class LookupTable:
     vector is derived from the interpolated B by the lectures' formula
     ``c_i = Σ_jk (∂b_ij/∂q_k − ½ ∂b_jk/∂q_i) q̇_j q̇_k`` with the interpolant's analytic
     derivatives (``coriolis=True``), or neglected (``False``). Friction and springs
-    (``actuators=True``) are joint-local and computed exactly from the model's actuators.
+    (``actuators=True``) are joint-local and computed exactly from the model's actuators:
+    the table holds G(q) alone (``gravity_torque``), the springs K (q − q_rest) are
+    ``spring_torque`` (analytic, exact, never tabulated).
 
     Attributes:
         model: the exact model it was built from; ``n``; ``method`` (``"linear"``,
@@ -295,12 +298,15 @@ class LookupTable:
         return g
 
     def gravity_torque(self, q) -> np.ndarray:
-        """Interpolated G(q) ``(..., n)`` (+ the springs K (q − q_rest) if ``actuators``)."""
+        """Interpolated G(q) ``(..., n)``, gravity alone (no springs)."""
         qs, lead = self._flat(q)
-        g = self._gravity(qs)
-        if self.actuators:
-            g = g + self.model.stiffness * (qs - self.model.rest)
-        return g.reshape((*lead, self.n))
+        return self._gravity(qs).reshape((*lead, self.n))
+
+    def spring_torque(self, q) -> np.ndarray:
+        """The model's joint springs K (q − q_rest) ``(..., n)``, exact (zeros without
+        ``actuators``)."""
+        qs, lead = self._flat(q)
+        return _joint_springs(self.model, qs, self.actuators).reshape((*lead, self.n))
 
     def _velocity_terms(self, qs, qds):
         if not self.coriolis:

@@ -26,10 +26,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .._validate import positive_float, positive_int
-from ..dynamics import gravity_torque, inverse_dynamics, mass_matrix, potential_energy
+from ..dynamics import gravity_torque, mass_matrix, potential_energy
 from ..dynamics.friction import passive_torque
 from ..model import PRISMATIC, REVOLUTE, Model
-from .control import as_dynamics
+from .control import ModelDynamics, _joint_springs, as_dynamics
 
 __all__ = [
     "DynamicsError",
@@ -174,7 +174,8 @@ class SmallAngleModel:
       (step 1e-6; symmetric, the Hessian of the potential energy);
     - the actuators' friction and springs, which are already linear or joint-local, are
       kept exactly (``actuators=True``; Coulomb friction with the law ``v_eps`` says, as
-      :func:`robodyn.dynamics.friction.coulomb_torque`).
+      :func:`robodyn.dynamics.friction.coulomb_torque`). ``gravity_torque`` is the
+      linearised G alone; the springs K (q − q_rest) are ``spring_torque``.
 
     For the 1-DOF arm about ``q_ref = 0`` this is exactly ``J θ̈ + m g l θ = Γ``. The
     potential energy ``U(q_ref) + G_refᵀ δq + ½ δqᵀ K_G δq`` makes the linear model
@@ -224,18 +225,20 @@ class SmallAngleModel:
         return a
 
     def gravity_torque(self, q) -> np.ndarray:
-        """``G_ref + K_G (q − q_ref)`` (+ springs), ``(..., n)``."""
+        """The linearised G: ``G_ref + K_G (q − q_ref)``, gravity alone, ``(..., n)``."""
         q = self._q(q)
-        g = self.gravity_ref + (q - self.q_ref) @ self.gravity_stiffness.T
-        if self.actuators:
-            g = g + self.model.stiffness * (q - self.model.rest)
-        return g
+        return self.gravity_ref + (q - self.q_ref) @ self.gravity_stiffness.T
+
+    def spring_torque(self, q) -> np.ndarray:
+        """The joint springs K (q − q_rest), exact, ``(..., n)`` (zeros without
+        ``actuators``)."""
+        return _joint_springs(self.model, self._q(q), self.actuators)
 
     def nonlinear_effects(self, q, qd) -> np.ndarray:
         """The linearised ``n(q, q̇)``: gravity (+ friction and springs), ``(..., n)``."""
         q = self._q(q)
         qd = self._q(qd, "qd")
-        g = self.gravity_ref + (q - self.q_ref) @ self.gravity_stiffness.T
+        g = self.gravity_torque(q)
         if self.actuators:
             g = g + passive_torque(self.model, q, qd, v_eps=self.v_eps)
         return g
@@ -319,19 +322,25 @@ class DynamicsError:
     """Largest errors of an approximate model against the exact one on random states.
 
     Every field is named ``<quantity>_error`` (no field is named like a provider
-    method such as ``mass_matrix``; docs/conventions.md, "Results"):
-    ``mass_matrix_error``: max over states and entries of ``|B̂ − B|`` (kg·m², kg);
-    ``gravity_error``: of ``|Ĝ − G|`` (N·m, N); ``velocity_terms_error``: of the
-    velocity terms ``n(q, q̇) − G(q)`` (Coriolis, centrifugal, friction) at joint speeds
-    drawn in ``±speed``; the ``*_relative_error`` fields divide by the largest exact
-    magnitude of the same quantity over the states. ``count`` states.
+    method such as ``mass_matrix``; docs/conventions.md, "Results"), each the max over
+    states and entries of the approximation minus the exact value, term by term as the
+    providers split ``n(q, q̇) = velocity terms + G(q) + K (q − q_rest)``:
+    ``mass_matrix_error``: ``|B̂ − B|`` (kg·m², kg); ``gravity_error``: ``|Ĝ − G|``,
+    gravity alone (N·m, N); ``spring_error``: of the joint springs ``|K̂ (q − q̂_rest) −
+    K (q − q_rest)|`` (N·m, N; 0 without the actuators); ``velocity_terms_error``: of
+    ``n(q, q̇) − G(q) − K (q − q_rest)`` (Coriolis, centrifugal, friction) at joint
+    speeds drawn in ``±speed``; the ``*_relative_error`` fields divide by the largest
+    exact magnitude of the same quantity over the states (by 1 where that is 0, as for
+    a model without springs). ``count`` states.
     """
 
     mass_matrix_error: float
     gravity_error: float
+    spring_error: float
     velocity_terms_error: float
     mass_matrix_relative_error: float
     gravity_relative_error: float
+    spring_relative_error: float
     velocity_terms_relative_error: float
     count: int
 
@@ -358,7 +367,10 @@ def dynamics_error(
     States: ``count`` configurations uniform in :func:`joint_ranges` (``ranges``
     overrides joints), velocities uniform in ``±speed`` (rad/s, m/s), from
     ``numpy.random.default_rng(seed)``. The exact model is evaluated with the same
-    ``actuators`` flag (exact Coulomb ``sign``).
+    ``actuators`` flag (exact Coulomb ``sign``). Like is compared with like: the
+    provider's ``gravity_torque`` with :func:`robodyn.gravity_torque` (G alone), its
+    ``spring_torque`` with K (q − q_rest), the rest of its ``nonlinear_effects`` with
+    the rest of the model's (see :class:`DynamicsError`).
     """
     if not isinstance(model, Model):
         raise ValueError(f"model must be a robodyn.Model, got {type(model).__name__}")
@@ -371,22 +383,30 @@ def dynamics_error(
     rng = np.random.default_rng(seed)
     q = rng.uniform(lo, hi, size=(int(count), model.n))
     qd = rng.uniform(-speed, speed, size=q.shape)
-    zero = np.zeros_like(q)
-    b = mass_matrix(model, q, actuators=actuators)
-    g = inverse_dynamics(model, q, zero, zero, actuators=actuators)
-    v = inverse_dynamics(model, q, qd, zero, actuators=actuators) - g
-    bh = provider.mass_matrix(q)
-    gh = provider.gravity_torque(q)
-    vh = provider.nonlinear_effects(q, qd) - gh
-    eb = float(np.max(np.abs(bh - b)))
-    eg = float(np.max(np.abs(gh - g)))
-    ev = float(np.max(np.abs(vh - v)))
+    exact = _terms(ModelDynamics(model, actuators=actuators), q, qd)
+    approx = _terms(provider, q, qd)
+    err = {k: float(np.max(np.abs(approx[k] - exact[k]))) for k in exact}
     return DynamicsError(
-        mass_matrix_error=eb,
-        gravity_error=eg,
-        velocity_terms_error=ev,
-        mass_matrix_relative_error=eb / _scale(b),
-        gravity_relative_error=eg / _scale(g),
-        velocity_terms_relative_error=ev / _scale(v),
+        mass_matrix_error=err["mass_matrix"],
+        gravity_error=err["gravity"],
+        spring_error=err["spring"],
+        velocity_terms_error=err["velocity_terms"],
+        mass_matrix_relative_error=err["mass_matrix"] / _scale(exact["mass_matrix"]),
+        gravity_relative_error=err["gravity"] / _scale(exact["gravity"]),
+        spring_relative_error=err["spring"] / _scale(exact["spring"]),
+        velocity_terms_relative_error=err["velocity_terms"] / _scale(exact["velocity_terms"]),
         count=int(count),
     )
+
+
+def _terms(provider, q, qd) -> dict:
+    """A provider's terms at the states ``q``, ``qd`` (N, n): ``mass_matrix`` (N, n, n),
+    ``gravity`` G, ``spring`` K (q − q_rest) and ``velocity_terms`` n − G − K (N, n)."""
+    g = provider.gravity_torque(q)
+    k = provider.spring_torque(q)
+    return {
+        "mass_matrix": provider.mass_matrix(q),
+        "gravity": g,
+        "spring": k,
+        "velocity_terms": provider.nonlinear_effects(q, qd) - g - k,
+    }
