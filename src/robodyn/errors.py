@@ -22,8 +22,10 @@ Anything else escaping a public function (``TypeError``, ``ZeroDivisionError``,
 NaN or inf returned for finite accepted input. The fuzz harness in ``tests/fuzz``
 checks this contract.
 
-The command line turns ``ModelError``, ``ValueError`` and ``OSError`` into one line on
-stderr and exit status 2; Ctrl-C gives one line and exit status 130.
+The command line turns every error (these two, an unreadable file, and any other
+exception) into one line on stderr and exit status 2, prints each warning as one line,
+and shows the traceback only with ``robodyn --debug``; Ctrl-C gives one line and exit
+status 130.
 """
 
 from __future__ import annotations
