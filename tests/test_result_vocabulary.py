@@ -22,7 +22,13 @@ from robodyn.simulation.simplification import DynamicsError
 
 SERIES = ("t", "q", "qd", "qdd")
 # Methods of every dynamics provider (robodyn.simulation.control): never a field name.
-PROVIDER_METHODS = ("mass_matrix", "gravity_torque", "nonlinear_effects", "inverse_dynamics")
+PROVIDER_METHODS = (
+    "mass_matrix",
+    "gravity_torque",
+    "spring_torque",
+    "nonlinear_effects",
+    "inverse_dynamics",
+)
 
 
 def fields(cls) -> list[str]:
