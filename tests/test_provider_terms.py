@@ -9,7 +9,8 @@ Oracles, independent of the providers: ``robodyn.gravity_torque`` (RNEA at q̇ =
 with gravity only), ``robodyn.inverse_dynamics``, and the spring law K (q − q_rest)
 written out by hand from the stiffness and rest positions set below (docs/conventions.md,
 "Actuators"). The PUMA 560 itself has no springs, so they are added with
-``dataclasses.replace`` of its actuators.
+``dataclasses.replace`` of its actuators. ``compare_control`` on the lectures' 1-DOF
+arm with a spring: the torque a spring-less model misses is K |q − q_rest|.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import pytest
 import robodyn
 from conftest import JIT_DISABLED
 from robodyn.models import load
+from robodyn.motion.trajectory import polynomial
 from robodyn.simulation.control import (
     ComputedTorque,
     FeedForwardPD,
@@ -31,6 +33,7 @@ from robodyn.simulation.control import (
 )
 from robodyn.simulation.lookup import lookup_table
 from robodyn.simulation.simplification import dynamics_error, joint_ranges, simplified, small_angle
+from robodyn.simulation.tracking import compare_control
 
 K = np.array([40.0, 60.0, 25.0, 4.0, 3.0, 2.0])  # N m/rad, chosen for the test
 REST = np.array([0.2, -0.4, 0.6, 0.1, -0.3, 0.5])  # rad
@@ -143,10 +146,13 @@ def test_gravity_compensation_through_a_table_keeps_the_springs(sprung):
     t, q, qd = 0.2, np.array([0.1, 0.5, -0.8, 0.2, 0.4, -0.3]), np.zeros(6)
     tau = GravityCompensatedPD(table, 0.0, 0.0, np.zeros(6)).torque(t, q, qd)
     np.testing.assert_allclose(tau, table.gravity_torque(q) + springs_by_hand(q), 0, 1e-13)
-    # Against the exact holding torque: off by the table's G error only (5 points,
-    # cubic; the PUMA's G is ~O(100) N m, measured error here a few N m at most).
+    # Against the exact holding torque: off by the table's G error only, the springs
+    # being exact (measured 0.128 N m at this q with 5 points, cubic; the largest over
+    # 400 random states, dynamics_error's gravity_error, is 1.94 N m).
     exact = robodyn.gravity_torque(sprung, q) + springs_by_hand(q)
-    assert np.abs(tau - exact).max() < dynamics_error(sprung, table, count=COUNT).gravity_error * 2
+    g_err = np.abs(table.gravity_torque(q) - robodyn.gravity_torque(sprung, q))
+    np.testing.assert_allclose(np.abs(tau - exact), g_err, rtol=0, atol=1e-12)
+    assert np.abs(tau - exact).max() < 0.5
 
 
 def test_dynamics_error_compares_like_with_like(puma, sprung):
@@ -175,3 +181,20 @@ def test_symbolic_compare_sees_the_dropped_springs_in_the_torque(sprung):
     q, qd, qdd = (rng.uniform(-1, 1, (20, 6)) for _ in range(3))
     err = compare(sprung, simplified(sprung, drop_stiffness=True), (q, qd, qdd))
     np.testing.assert_allclose(err.max_error, np.abs(springs_by_hand(q)).max(axis=0), 1e-9)
+
+
+def test_compare_control_on_an_arm_with_a_spring():
+    # The lectures' 1-DOF arm (lecture notes 001) with a spring K = 5 N m/rad at
+    # q_rest = 0.3 rad, moved 0 -> 0.6 rad in 1 s (quintic) under computed torque.
+    arm = load("one_dof_arm")
+    arm = arm.replace(actuators=[dataclasses.replace(arm.actuators[0], stiffness=5.0, rest=0.3)])
+    traj = polynomial(np.array([[0.0], [0.6]]), [0.0, 1.0], rate=1000, order=5)
+    models = {"no springs": simplified(arm, drop_stiffness=True), "small angle": small_angle(arm)}
+    rows = compare_control(arm, traj, models, kp=400.0, kd=40.0).rows
+    # Measured (RK4, 1 kHz): exact 1.26e-4 rad, small angle 4.0e-3, no springs 4.0e-2.
+    assert rows["exact"].max_error[0] < 2e-4
+    assert rows["small angle"].max_error[0] < 1e-2
+    assert rows["no springs"].max_error[0] > 100 * rows["exact"].max_error[0]
+    # The torque the spring-less model misses is the spring, largest at either end of
+    # the move: K |q − q_rest| = 5 · 0.3 = 1.5 N m.
+    assert rows["no springs"].max_torque_difference[0] == pytest.approx(1.5, rel=1e-2)
