@@ -98,7 +98,7 @@ def test_check_limits_names_the_joint():
         (lambda: tj.polynomial([[0], [1]], [0, 0], 10), "strictly increasing"),
         (lambda: tj.polynomial([[0], [1]], [0, 1], 10, order=4), "order must be 3"),
         (lambda: tj.trapezoidal([0], [1], 0, 1, 10), "must be > 0"),
-        (lambda: tj.minimum_jerk([0, 0], [1, 1, 1], 1, 10), r"goal must be a number or shape"),
+        (lambda: tj.minimum_jerk([0, 0], [1, 1, 1], 1, 10), "start has 2 values, goal has 3"),
     ],
 )
 def test_bad_arguments(call, message):

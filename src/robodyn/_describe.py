@@ -23,6 +23,7 @@ MAX_MASS = 1e6  # kg
 MAX_INERTIA = MAX_MASS * MAX_LENGTH**2  # kg·m²: 1e14, a MAX_MASS body MAX_LENGTH across
 MAX_GRAVITY = 1e4  # m/s², about 1000 g
 MAX_GEAR = 1e6  # |N| in [1/MAX_GEAR, MAX_GEAR]
+MAX_MIMIC = 1e6  # |multiplier| of a mimic relation: a ratio of joint motions, like N
 MAX_ROTOR = 1e6  # kg·m², motor side (the armature N² I_m stays <= 1e18)
 MAX_FRICTION = 1e9  # viscous N·m·s/rad (N·s/m), Coulomb N·m (N)
 MAX_STIFFNESS = 1e12  # N·m/rad (N/m)
@@ -184,3 +185,29 @@ def massless_joints(names, parent, kind, mass, inertia) -> tuple[str, ...]:
             m[parent[i]] += m[i]
             i_sum[parent[i]] += i_sum[i]
     return tuple(names[i] for i in range(n) if m[i] == 0.0 and (kind[i] == 1 or i_sum[i] == 0.0))
+
+
+def check_mimic(model_name: str, names, mimic) -> tuple:
+    """The mimic relations as a tuple, each ``q[joint] = multiplier q[mimicked] + offset``.
+
+    ``joint`` and ``mimicked`` are two different joint indices (ints, not bools);
+    ``multiplier`` a real number with ``|multiplier| <= MAX_MIMIC`` (1e6, as a gear
+    ratio) and ``offset`` a joint position within ±``STATE_BOUND`` (1e30, as the
+    limits). ``ModelError`` naming the joint and the field otherwise.
+    """
+    n = len(names)
+    out = tuple(mimic)
+    for m in out:
+        j, k = getattr(m, "joint", None), getattr(m, "mimicked", None)
+        ok = all(isinstance(x, (int, np.integer)) and not isinstance(x, bool) for x in (j, k))
+        if not ok or not (0 <= j < n and 0 <= k < n) or j == k:
+            raise ModelError(f"model {model_name!r}: invalid mimic relation {m!r}")
+        where = f"joint {names[j]!r}: mimic"
+        for field, bound in (("multiplier", MAX_MIMIC), ("offset", STATE_BOUND)):
+            v = getattr(m, field)
+            if isinstance(v, (bool, np.bool_, np.complexfloating)) or not isinstance(
+                v, (int, float, np.number)
+            ):
+                raise ModelError(f"{where} {field} must be a real number, got {v!r}")
+            bounded(v, bound, where, field)
+    return out

@@ -252,9 +252,7 @@ class Model:
         g = D.check_gravity(gravity, name)
 
         fnames, fpar, fpl = _check_frames(name, n, frames)
-        for m_ in mimic:
-            if not (0 <= m_.joint < n and 0 <= m_.mimicked < n) or m_.joint == m_.mimicked:
-                raise ModelError(f"model {name!r}: invalid mimic relation {m_}")
+        mimic = D.check_mimic(name, names, mimic)
 
         self.name = str(name)
         self.source = str(source)

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._describe import MAX_LENGTH, MAX_MASS, RANGES
+from ._validate import positive_float, real_array
 from .inertia import check_inertia, combine, rotate
 from .model import Model
 
@@ -50,10 +52,7 @@ def with_payload(
         raise ValueError(
             f"frame {model.frame_names[k]!r} is fixed to the base: a payload there moves nothing"
         )
-    c = np.asarray(com, dtype=np.float64)
-    if c.shape != (3,) or not np.isfinite(c).all():
-        raise ValueError(f"com must be a finite (3,) vector, got {com!r}")
-    m, i_load = check_inertia(mass, np.zeros((3, 3)) if inertia is None else inertia, "payload")
+    m, c, i_load = _load(mass, com, inertia)
     place = model.frame_placement[k]
     c_body = place[:3, :3] @ c + place[:3, 3]
     i_body = rotate(i_load, place[:3, :3])
@@ -62,3 +61,21 @@ def with_payload(
         masses[body], coms[body], inertias[body], m, c_body, i_body
     )
     return model.replace(name=f"{model.name}+payload", mass=masses, com=coms, inertia=inertias)
+
+
+def _load(mass, com, inertia):
+    """The payload's (mass, com (3,), inertia (3, 3)) checked as a description is.
+
+    ``ValueError`` naming ``payload`` and the field for what is not a real number in
+    the accepted ranges (docs/conventions.md): 0 <= mass <= 1e6 kg, |com| <= 1e4 m,
+    a physical inertia (:func:`robodyn.inertia.check_inertia`).
+    """
+    m = positive_float(mass, "payload mass (kg)", allow_zero=True, maximum=MAX_MASS)
+    c = real_array(com, "payload com")
+    if c.shape != (3,) or not np.isfinite(c).all():
+        raise ValueError(f"payload com must be a finite (3,) vector, got {com!r}")
+    if np.abs(c).max() > MAX_LENGTH:
+        raise ValueError(f"payload com must lie within ±{MAX_LENGTH:g} m ({RANGES}), got {com!r}")
+    i = np.zeros((3, 3)) if inertia is None else real_array(inertia, "payload inertia")
+    m, i = check_inertia(m, i, "payload")
+    return m, c, i

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate
-from .dynamics.rnea import gravity_torque
+from .dynamics.rnea import gravity_torque, wrench_values
 from .kinematics.jacobians import jacobian
 
 __all__ = ["static_torques"]
@@ -42,11 +42,9 @@ def static_torques(
         of the frame.
     """
     qs, lead = _validate.state(model, q, "q")
-    w = np.asarray(wrench, dtype=np.float64)
+    w = wrench_values(wrench, "wrench")
     if w.shape[-1:] != (6,) or w.shape[:-1] not in ((), lead):
         raise ValueError(f"wrench must have shape (6,) or {(*lead, 6)}, got shape {w.shape}")
-    if not np.isfinite(w).all():
-        raise ValueError("wrench contains non-finite values (NaN or inf)")
     w = np.broadcast_to(w, (*lead, 6)).reshape(-1, 6)
     jac = jacobian(model, qs, frame, reference="world")
     tau = np.einsum("sji,sj->si", jac, w) + gravity_torque(model, qs, gravity=gravity)

@@ -17,7 +17,7 @@ from numba import njit, prange, types
 
 from .. import _validate
 from .._batch import batch_kernel
-from .._fastpath import GRAVITY, JIT_DISABLED, NDARRAY, PACKED, VECTOR, vector_ok
+from .._fastpath import GRAVITY, JIT_DISABLED, NDARRAY, PACKED, STATE_BOUND, VECTOR, vector_ok
 from .._layout import AXIS, COM, INERTIA, KIND, MASS, PARENT
 from ..kinematics.jacobians import check_reference
 from ._actuators import armature, passive_torque
@@ -173,14 +173,12 @@ def body_wrenches(model, f_ext, q, lead) -> np.ndarray | None:
         poses = forward_kinematics(model, q)
         for frame, wrench in f_ext.items():
             k = model.frame_index(frame)
-            w = np.asarray(wrench, dtype=np.float64)
+            w = wrench_values(wrench, f"f_ext[{frame!r}]")
             if w.shape[-1:] != (6,) or w.shape[:-1] not in ((), lead):
                 raise ValueError(
                     f"f_ext[{frame!r}] must have shape (6,) or {(*lead, 6)}, got {w.shape}"
                 )
             w = np.broadcast_to(w, (*lead, 6)).reshape(count, 6)
-            if not np.isfinite(w).all():
-                raise ValueError(f"f_ext[{frame!r}] contains non-finite values")
             b = model.frame_parent[k]
             if b < 0:
                 continue  # a wrench on the base moves nothing
@@ -191,15 +189,31 @@ def body_wrenches(model, f_ext, q, lead) -> np.ndarray | None:
             out[:, b, :3] += force
             out[:, b, 3:] += moment
         return out
-    w = np.asarray(f_ext, dtype=np.float64)
+    w = wrench_values(f_ext, "f_ext")
     if w.shape != (*lead, n, 6):
         raise ValueError(
             f"f_ext must have shape {(*lead, n, 6)} (one body-frame wrench per body) or be "
             f"a {{frame: wrench}} mapping, got shape {w.shape}"
         )
-    w = np.ascontiguousarray(w.reshape(count, n, 6))
+    return np.ascontiguousarray(w.reshape(count, n, 6))
+
+
+def wrench_values(value, name: str) -> np.ndarray:
+    """``value`` as a float64 array of wrench entries (N, N·m), any shape.
+
+    Refuses what :func:`robodyn._validate.real_array` refuses (complex, masked, bool,
+    string, ragged), NaN/inf and entries beyond ±``STATE_BOUND`` (1e30, the bound of
+    every state: larger forces could overflow the recursion), naming ``name``.
+    """
+    w = _validate.real_array(value, name)
     if not np.isfinite(w).all():
-        raise ValueError("f_ext contains non-finite values (NaN or inf)")
+        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
+    big = np.abs(w).max(initial=0.0)
+    if big > STATE_BOUND:
+        raise ValueError(
+            f"{name} has values up to {big:.3g}, out of the accepted range "
+            f"±{STATE_BOUND:g} (docs/conventions.md, 'Accepted ranges')"
+        )
     return w
 
 

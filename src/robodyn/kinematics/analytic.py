@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import positive_float
+from .._validate import positive_float, real_array
 from ..model import REVOLUTE, ModelError
 from .forward import forward_kinematics, frame_pose
 
@@ -212,7 +212,7 @@ def _wrap_into_limits(model, q: np.ndarray) -> np.ndarray | None:
 
 def _target(geo: _Planar, target_pose, tol: float):
     """The target in plane coordinates: ((x, y, φ or None), reason)."""
-    a = np.asarray(target_pose, dtype=np.float64)
+    a = real_array(target_pose, "target_pose")
     if geo.n == 2:
         shapes = "(3,) a base-frame position, (2,) planar (x, y), or a (4, 4) pose"
         ok = a.shape in ((2,), (3,), (4, 4))

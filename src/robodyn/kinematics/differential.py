@@ -27,7 +27,7 @@ AUTO_DAMPING_THRESHOLD = 1e-2
 
 
 def _batched(value, width: int, name: str) -> np.ndarray:
-    a = np.asarray(value, dtype=np.float64)
+    a = _validate.real_array(value, name)
     if a.ndim == 0 or a.shape[-1] != width:
         raise ValueError(
             f"{name} must have shape ({width},) or (..., {width}), got shape {a.shape}"
@@ -228,5 +228,5 @@ def frame_acceleration_bias(
     derivative of the spatial twist. Args as :func:`jacobian_derivative`.
     """
     jd = jacobian_derivative(model, q, qd, frame, point=point, reference=reference)
-    qdv = np.asarray(qd, dtype=np.float64)
+    qdv = _validate.real_array(qd, "qd")
     return np.einsum("...ij,...j->...i", jd, qdv.reshape((*jd.shape[:-2], model.n)))

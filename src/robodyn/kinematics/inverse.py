@@ -121,12 +121,7 @@ class IKResult:
 
 def _targets(target_pose, position_only: bool) -> tuple[np.ndarray, tuple[int, ...]]:
     """``target_pose`` as a C-contiguous (N, 4, 4) float64 array and its leading shape."""
-    try:
-        a = np.asarray(target_pose, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"target_pose must be an array of shape (4, 4) or (..., 4, 4), got {target_pose!r}"
-        ) from None
+    a = _validate.real_array(target_pose, "target_pose")
     if a.ndim < 2 or a.shape[-2:] != (4, 4):
         raise ValueError(f"target_pose must have shape (4, 4) or (..., 4, 4), got shape {a.shape}")
     lead = a.shape[:-2]

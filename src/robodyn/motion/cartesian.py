@@ -26,7 +26,7 @@ from ..kinematics.forward import frame_pose
 from ..kinematics.inverse import inverse_kinematics
 from ..kinematics.jacobians import jacobian
 from ..model import ModelError
-from .trajectory import Trajectory, _times, _vector
+from .trajectory import MAX_SAMPLES, Trajectory, _times, _vector
 
 __all__ = ["PLANES", "circle", "default_start", "ellipse", "line"]
 
@@ -61,14 +61,25 @@ def _plane_axes(plane):
             )
         u, v = (np.array(a) for a in PLANES[plane])
     else:
-        u, v = (np.asarray(a, dtype=float) for a in plane)
-        if u.shape != (3,) or v.shape != (3,):
-            raise ValueError("plane axes must be two (3,) vectors")
+        u, v = (_vector(a, "plane", 3) for a in _pair(plane))
+        if not np.linalg.norm(u) > 0:
+            raise ValueError("plane: the first axis must not be zero")
         u = u / np.linalg.norm(u)
         v = v - (v @ u) * u
         if np.linalg.norm(v) < 1e-9:
             raise ValueError("plane axes must not be parallel")
         v = v / np.linalg.norm(v)
+    return u, v
+
+
+def _pair(plane):
+    """``plane`` as two items (the in-plane axes), else ``ValueError`` naming plane."""
+    try:
+        u, v = plane
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"plane must be one of {list(PLANES)} or two (3,) axes, got {plane!r:.80}"
+        ) from None
     return u, v
 
 
@@ -181,8 +192,14 @@ def ellipse(
         peak_acceleration = positive_float(peak_acceleration, "peak_acceleration")
         w = np.sqrt(peak_acceleration / max(a, b))
     cycles = positive_int(cycles, "cycles")
-    duration = cycles * 2 * np.pi / w
-    count = max(round(float(duration * rate)), 8)
+    rate = positive_float(rate, "rate")
+    duration = min(cycles, MAX_SAMPLES) * 2 * np.pi / w  # min: no int-to-float overflow
+    if cycles > MAX_SAMPLES or not duration * rate < MAX_SAMPLES:
+        raise ValueError(
+            f"period (or peak_acceleration), cycles and rate give {duration * rate:.3g} "
+            f"samples, more than the {MAX_SAMPLES:.0e} allowed"
+        )
+    count = max(round(duration * rate), 8)
     t = np.arange(count) * (duration / count)  # whole periods: the last sample wraps
     phi = w * t
     ca, sb = a * np.cos(phi)[:, None], b * np.sin(phi)[:, None]
@@ -224,6 +241,11 @@ def line(
     """
     p0, p1 = _vector(start, "start", 3), _vector(end, "end", 3)
     t = _times(duration, rate)
+    if t.shape[0] < 3:  # the derivatives are second-order differences
+        raise ValueError(
+            f"duration and rate give {t.shape[0]} samples; a line needs at least 3 "
+            "(duration · rate >= 2)"
+        )
     tau = t / t[-1]
     s = (10 * tau**3 - 15 * tau**4 + 6 * tau**5)[:, None]
     ds = ((30 * tau**2 - 60 * tau**3 + 30 * tau**4) / t[-1])[:, None]

@@ -12,11 +12,13 @@ turns them into joint space by inverse kinematics.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._validate import positive_float
+from .._fastpath import STATE_BOUND
+from .._validate import positive_float, real_array
 
 __all__ = [
     "Trajectory",
@@ -64,23 +66,80 @@ class Trajectory:
         return float(self.t[-1])
 
 
-def _times(duration: float, rate: float) -> np.ndarray:
+# At most this many samples per trajectory (80 MB per (N, 1) array): far beyond any
+# report, and it keeps a typo such as rate=1e300 from allocating without bound.
+MAX_SAMPLES = 10_000_000
+# Positions, velocities and accelerations given to a generator: the state bound of
+# every numeric function (docs/conventions.md, "Accepted ranges").
+VALUE_BOUND = STATE_BOUND
+# Sinusoid frequencies (Hz): with |amplitude| <= 1e30 the acceleration stays below 1e50.
+MAX_FREQUENCY = 1e9
+
+
+def _times(duration, rate, *, names: str = "duration and rate") -> np.ndarray:
+    """Sample times ``k / rate``, ``k = 0 .. floor(duration · rate)`` (s).
+
+    ``duration`` (s, > 0) and ``rate`` (Hz, > 0) are finite numbers; more than
+    :data:`MAX_SAMPLES` samples are refused, naming ``names``.
+    """
     duration = positive_float(duration, "duration")
     rate = positive_float(rate, "rate")
-    count = int(np.floor(duration * rate + 1e-9)) + 1
-    if count > 50_000_000:
-        raise ValueError(f"{count} samples ({duration} s at {rate} Hz) is too many")
-    return np.arange(count) / rate
+    return np.arange(_sample_count(duration, rate, names)) / rate
+
+
+def _sample_count(duration: float, rate: float, names: str) -> int:
+    """``floor(duration · rate) + 1``, refused (naming ``names``) above MAX_SAMPLES."""
+    product = duration * rate  # may be inf: both are finite
+    if not product < MAX_SAMPLES:
+        raise ValueError(
+            f"{names} give {product:.3g} samples ({duration:.6g} s at {rate:.6g} Hz), "
+            f"more than the {MAX_SAMPLES:.0e} allowed; lower the rate or the duration"
+        )
+    return math.floor(product + 1e-9) + 1
 
 
 def _vector(value, name, n=None) -> np.ndarray:
-    a = np.atleast_1d(np.asarray(value, dtype=np.float64))
+    """``value`` as a float64 (n,) vector (a number is repeated), within ±VALUE_BOUND.
+
+    ``ValueError`` naming ``name`` for a wrong shape, NaN/inf, out-of-range values and
+    what NumPy would coerce silently (complex, masked, bool, string, object input).
+    """
+    a = np.atleast_1d(real_array(value, name))
     if a.ndim != 1 or (n is not None and a.shape[0] not in (1, n)):
         want = "a number or a (n,) vector" if n is None else f"a number or shape ({n},)"
         raise ValueError(f"{name} must be {want}, got shape {a.shape}")
     if not np.isfinite(a).all():
         raise ValueError(f"{name} contains non-finite values")
+    big = np.abs(a).max(initial=0.0)
+    if big > VALUE_BOUND:
+        raise ValueError(
+            f"{name} has values up to {big:.3g}, out of the accepted range ±{VALUE_BOUND:g} "
+            "(docs/conventions.md, 'Accepted ranges')"
+        )
     return a if n is None else np.broadcast_to(a, (n,)).copy()
+
+
+def _vectors(**named) -> list[np.ndarray]:
+    """Several :func:`_vector` s broadcast to one length n (each of length 1 or n).
+
+    A length mismatch names every argument with its length.
+    """
+    vecs = {name: _vector(value, name) for name, value in named.items()}
+    n = max(v.shape[0] for v in vecs.values())
+    odd = [name for name, v in vecs.items() if v.shape[0] not in (1, n)]
+    if odd:
+        got = ", ".join(f"{name} has {v.shape[0]} values" for name, v in vecs.items())
+        raise ValueError(f"{got}: each must be a number or a vector of the same length")
+    return [np.broadcast_to(v, (n,)).copy() for v in vecs.values()]
+
+
+def _finite_motion(q, qd, qdd, blame: str) -> None:
+    """``ValueError`` naming ``blame`` unless every sample is finite (no overflow)."""
+    if not (np.isfinite(q).all() and np.isfinite(qd).all() and np.isfinite(qdd).all()):
+        raise ValueError(
+            f"{blame}: the motion overflows float64 (velocities or accelerations beyond "
+            "1.8e308); move a smaller distance or allow more time"
+        )
 
 
 def sinusoid(amplitude, frequency, duration, rate, *, offset=0.0) -> Trajectory:
@@ -89,11 +148,8 @@ def sinusoid(amplitude, frequency, duration, rate, *, offset=0.0) -> Trajectory:
     ``amplitude`` and ``offset`` are numbers or (n,) vectors (rad or m); ``frequency`` in
     Hz. The lectures' 1-DOF exercise uses amplitude 5, frequency 1.
     """
-    amp = _vector(amplitude, "amplitude")
-    off = _vector(offset, "offset")
-    n = max(amp.shape[0], off.shape[0])
-    amp, off = _vector(amp, "amplitude", n), _vector(off, "offset", n)
-    (freq,) = _vector(frequency, "frequency", 1)
+    amp, off = _vectors(amplitude=amplitude, offset=offset)
+    freq = positive_float(frequency, "frequency", allow_zero=True, maximum=MAX_FREQUENCY)
     t = _times(duration, rate)
     w = 2 * np.pi * freq
     s, c = np.sin(w * t)[:, None], np.cos(w * t)[:, None]
@@ -103,7 +159,8 @@ def sinusoid(amplitude, frequency, duration, rate, *, offset=0.0) -> Trajectory:
 def _via_velocities(points, times):
     """Craig's heuristic: 0 at the ends; at a via point the mean of the two adjacent
     segment slopes when they have the same sign, else 0."""
-    slopes = np.diff(points, axis=0) / np.diff(times)[:, None]
+    with np.errstate(over="ignore"):  # an overflow is refused by name afterwards
+        slopes = np.diff(points, axis=0) / np.diff(times)[:, None]
     v = np.zeros_like(points)
     inner = 0.5 * (slopes[:-1] + slopes[1:])
     same = np.sign(slopes[:-1]) == np.sign(slopes[1:])
@@ -124,20 +181,10 @@ def polynomial(points, times, rate, *, order: int = 5, velocities=None) -> Traje
             Craig's heuristic at via points (the mean of the adjacent slopes when they
             agree in sign, else zero).
     """
-    p = np.asarray(points, dtype=np.float64)
-    tv = np.asarray(times, dtype=np.float64)
-    if p.ndim != 2 or p.shape[0] < 2:
-        raise ValueError(f"points must have shape (k >= 2, n), got {p.shape}")
-    if tv.shape != (p.shape[0],) or not np.all(np.diff(tv) > 0):
-        raise ValueError(f"times must be {p.shape[0]} strictly increasing values, got {tv}")
-    if order not in (3, 5):
+    p, tv, v = _via_points(points, times, velocities)
+    if order not in (3, 5) or isinstance(order, bool):
         raise ValueError(f"order must be 3 (cubic) or 5 (quintic), got {order!r}")
-    v = _via_velocities(p, tv) if velocities is None else np.asarray(velocities, float)
-    if v.shape != p.shape:
-        raise ValueError(f"velocities must have shape {p.shape}, got {v.shape}")
-    if not (np.isfinite(p).all() and np.isfinite(v).all() and np.isfinite(tv).all()):
-        raise ValueError("points, times and velocities must be finite")
-    t = tv[0] + _times(tv[-1] - tv[0], rate)
+    t = tv[0] + _times(tv[-1] - tv[0], rate, names="times and rate")
     seg = np.clip(np.searchsorted(tv, t, side="right") - 1, 0, len(tv) - 2)
     T = (tv[seg + 1] - tv[seg])[:, None]
     s = ((t - tv[seg])[:, None]) / T
@@ -166,18 +213,59 @@ def polynomial(points, times, rate, *, order: int = 5, velocities=None) -> Traje
             60 * s - 180 * s**2 + 120 * s**3,
             -24 * s + 84 * s**2 - 60 * s**3,
         ]
-    q = h[0] * p0 + h[1] * v0 + h[2] * p1 + h[3] * v1
-    qd = (dh[0] * p0 + dh[1] * v0 + dh[2] * p1 + dh[3] * v1) / T
-    qdd = (ddh[0] * p0 + ddh[1] * v0 + ddh[2] * p1 + ddh[3] * v1) / T**2
+    with np.errstate(all="ignore"):  # an overflow is refused by name just below
+        q = h[0] * p0 + h[1] * v0 + h[2] * p1 + h[3] * v1
+        qd = (dh[0] * p0 + dh[1] * v0 + dh[2] * p1 + dh[3] * v1) / T
+        qdd = (ddh[0] * p0 + ddh[1] * v0 + ddh[2] * p1 + ddh[3] * v1) / T**2
+    _finite_motion(q, qd, qdd, "points, times and velocities")
     kind = "cubic" if order == 3 else "quintic"
     return Trajectory(t, q, qd, qdd, f"{kind} through {p.shape[0]} points")
 
 
+def _checked(value, name: str, shape=None) -> np.ndarray:
+    """A finite float64 array within ±VALUE_BOUND (of ``shape`` if given), naming ``name``."""
+    a = real_array(value, name)
+    if shape is not None and a.shape != shape:
+        raise ValueError(f"{name} must have shape {shape}, got shape {a.shape}")
+    if not np.isfinite(a).all():
+        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
+    big = np.abs(a).max(initial=0.0)
+    if big > VALUE_BOUND:
+        raise ValueError(
+            f"{name} has values up to {big:.3g}, out of the accepted range ±{VALUE_BOUND:g} "
+            "(docs/conventions.md, 'Accepted ranges')"
+        )
+    return a
+
+
+def _via_points(points, times, velocities):
+    """``polynomial``'s (k, n) points, (k,) times and (k, n) velocities, checked."""
+    p = _checked(points, "points")
+    if p.ndim != 2 or p.shape[0] < 2:
+        raise ValueError(f"points must have shape (k >= 2, n), got shape {p.shape}")
+    tv = _checked(times, "times", (p.shape[0],))
+    if not np.all(np.diff(tv) > 0):
+        raise ValueError(f"times must be {p.shape[0]} strictly increasing values, got {tv}")
+    if velocities is None:
+        return p, tv, _via_velocities(p, tv)
+    return p, tv, _checked(velocities, "velocities", p.shape)
+
+
 def minimum_jerk(start, goal, duration, rate) -> Trajectory:
-    """Rest-to-rest minimum-jerk motion: ``s(τ) = 10τ³ − 15τ⁴ + 6τ⁵`` (Flash & Hogan 1985)."""
-    q0 = _vector(start, "start")
-    q1 = _vector(goal, "goal", q0.shape[0])
-    traj = polynomial(np.stack([q0, q1]), [0.0, float(duration)], rate, order=5)
+    """Rest-to-rest minimum-jerk motion: ``s(τ) = 10τ³ − 15τ⁴ + 6τ⁵`` (Flash & Hogan 1985).
+
+    ``start``, ``goal``: numbers or (n,) vectors (rad, m); ``duration`` (s, > 0) and
+    ``rate`` (Hz, > 0) as for every generator.
+    """
+    q0, q1 = _vectors(start=start, goal=goal)
+    duration = positive_float(duration, "duration")
+    rate = positive_float(rate, "rate")
+    _sample_count(duration, rate, "duration and rate")
+    try:
+        traj = polynomial(np.stack([q0, q1]), [0.0, duration], rate, order=5)
+    except ValueError as exc:  # re-worded with this function's argument names
+        msg = str(exc).replace("points, times and velocities", "start, goal and duration")
+        raise ValueError(msg.replace("times and rate", "duration and rate")) from None
     return Trajectory(traj.t, traj.q, traj.qd, traj.qdd, "minimum jerk")
 
 
@@ -189,39 +277,61 @@ def trapezoidal(start, goal, max_velocity, max_acceleration, rate) -> Trajectory
     joints cruise slower (same acceleration) so they arrive at the same time. A joint
     that cannot reach its speed limit runs a triangular profile.
     """
-    q0 = _vector(start, "start")
+    q0, q1, vmax, amax = _vectors(
+        start=start, goal=goal, max_velocity=max_velocity, max_acceleration=max_acceleration
+    )
     n = q0.shape[0]
-    q1 = _vector(goal, "goal", n)
-    vmax = _vector(max_velocity, "max_velocity", n)
-    amax = _vector(max_acceleration, "max_acceleration", n)
-    if np.any(vmax <= 0) or np.any(amax <= 0):
-        raise ValueError("max_velocity and max_acceleration must be > 0")
-    dist = np.abs(q1 - q0)
-    # Fastest time per joint: triangular if it cannot reach vmax.
-    tri = dist < vmax**2 / amax
-    t_min = np.where(tri, 2 * np.sqrt(dist / amax), dist / vmax + vmax / amax)
+    for name, lim in (("max_velocity", vmax), ("max_acceleration", amax)):
+        if np.any(lim <= 0):
+            raise ValueError(f"{name} must be > 0, got {lim}")
+    rate = positive_float(rate, "rate")
+    dist = np.abs(q1 - q0)  # <= 2e30: the inputs are within ±1e30
+    with np.errstate(over="ignore"):  # a huge time is refused below
+        tri = dist < vmax**2 / amax  # triangular if it cannot reach vmax
+        t_min = np.where(tri, 2 * np.sqrt(dist / amax), dist / vmax + vmax / amax)
     total = float(t_min.max())
     if total == 0.0:
         t = np.zeros(1)
         return Trajectory(t, q0[None], np.zeros((1, n)), np.zeros((1, n)), "trapezoidal")
-    # Cruise speed that takes exactly `total` with acceleration amax: v² / a − v T + D = 0.
-    disc = np.maximum((amax * total) ** 2 - 4 * amax * dist, 0.0)
-    v = (amax * total - np.sqrt(disc)) / 2
+    t = _trapezoid_times(total, rate)
+    v = _cruise_speed(dist, amax, total)
     ta = np.where(v > 0, v / amax, 0.0)
-    t = _times(total, rate)[:, None]
     sign = np.sign(q1 - q0)
     acc_phase = t < ta
     dec_phase = t > total - ta
-    pos = np.where(
-        acc_phase,
-        0.5 * amax * t**2,
-        np.where(dec_phase, dist - 0.5 * amax * (total - t) ** 2, v * (t - 0.5 * ta)),
-    )
+    with np.errstate(over="ignore"):  # only in the branches np.where does not take
+        pos = np.where(
+            acc_phase,
+            0.5 * amax * t**2,
+            np.where(dec_phase, dist - 0.5 * amax * (total - t) ** 2, v * (t - 0.5 * ta)),
+        )
     vel = np.where(acc_phase, amax * t, np.where(dec_phase, amax * (total - t), v))
     acc = np.where(acc_phase, amax, np.where(dec_phase, -amax, 0.0))
     zero = dist == 0
     pos, vel, acc = (np.where(zero, 0.0, x) for x in (pos, vel, acc))
     return Trajectory(t[:, 0], q0 + sign * pos, sign * vel, sign * acc, "trapezoidal")
+
+
+def _trapezoid_times(total: float, rate: float) -> np.ndarray:
+    """Sample times (N, 1) of a trapezoidal motion lasting ``total`` s (may be inf)."""
+    if not total * rate < MAX_SAMPLES:
+        raise ValueError(
+            f"max_velocity, max_acceleration and rate: the motion lasts {total:.3g} s, "
+            f"{total * rate:.3g} samples at {rate:.6g} Hz, more than the {MAX_SAMPLES:.0e} "
+            "allowed; raise the limits or lower the rate"
+        )
+    return _times(total, rate)[:, None]
+
+
+def _cruise_speed(dist, amax, total):
+    """Cruise speed (n,) that covers ``dist`` in ``total`` s accelerating at ``amax``.
+
+    The smaller root of v² / a − v T + D = 0, written v = 2 D / (T (1 + √(1 − r))) with
+    r = 4 D / (a T²) <= 1, which neither overflows for a huge ``amax`` nor cancels.
+    """
+    with np.errstate(over="ignore"):  # a T = inf only makes r = 0
+        r = np.clip((dist / total) * 4.0 / (amax * total), 0.0, 1.0)
+    return 2.0 * (dist / total) / (1.0 + np.sqrt(1.0 - r))
 
 
 def check_limits(model, trajectory: Trajectory) -> None:

@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._compat import trapezoid
+from .._describe import MAX_MASS
+from .._validate import positive_float
 from ..dynamics.friction import coulomb_torque
 from ..dynamics.rnea import inverse_dynamics, motor_torques
 from ..model import Model
@@ -140,8 +142,8 @@ def torque_report(model: Model, trajectory: Trajectory, *, payload=None) -> Torq
     model.
     """
     if payload is not None:
-        if not isinstance(payload, Payload):
-            payload = Payload(float(payload))
+        if not isinstance(payload, Payload):  # a mass, kg: checked by with_payload
+            payload = Payload(_payload_mass(payload))
         model = with_payload(
             model, payload.mass, com=payload.com, inertia=payload.inertia, frame=payload.frame
         )
@@ -197,3 +199,14 @@ def torque_report(model: Model, trajectory: Trajectory, *, payload=None) -> Torq
         description=trajectory.description,
         cartesian=dict(trajectory.cartesian),
     )
+
+
+def _payload_mass(payload) -> float:
+    """``payload`` given as a number: its mass (kg, 0 .. 1e6), else ``ValueError``."""
+    try:
+        return positive_float(payload, "payload", allow_zero=True, maximum=MAX_MASS)
+    except ValueError:
+        raise ValueError(
+            "payload must be None, a mass in kg (0 to 1e6) or a robodyn.payload.Payload, "
+            f"got {payload!r:.80}"
+        ) from None

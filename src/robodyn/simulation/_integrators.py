@@ -62,7 +62,10 @@ def accelerations(model, provider, actuators, v_eps, f_ext, counter):
         def acc(t, q, qd, tau):  # a diverged state is caught after the run
             counter[0] += 1
             b = provider.mass_matrix(q)
-            return np.linalg.solve(b, tau - provider.nonlinear_effects(q, qd))
+            try:
+                return np.linalg.solve(b, tau - provider.nonlinear_effects(q, qd))
+            except np.linalg.LinAlgError:
+                raise _singular_provider(provider, b, t) from None
 
         return acc
     act = bool(actuators)
@@ -98,6 +101,31 @@ def accelerations(model, provider, actuators, v_eps, f_ext, counter):
             raise Diverged(t) from None
 
     return acc
+
+
+def _singular_provider(provider, b, t) -> ValueError:
+    """The error for a provider whose B(q) (n, n) is singular at time ``t`` (s).
+
+    Worded as ``forward_dynamics``' error: the joints whose diagonal entry is zero (they
+    move no inertia), named from the provider's ``model`` or ``joint_names`` if it has one.
+    """
+    dead = np.flatnonzero(~(np.abs(np.diag(b)) > 0.0))
+    names = getattr(getattr(provider, "model", None), "joint_names", None)
+    names = getattr(provider, "joint_names", names)
+    which = [repr(names[j]) if names is not None else f"{j + 1}" for j in dead]
+    where = ""
+    if which:
+        one = len(which) == 1
+        where = (
+            (": joint " if one else ": joints ")
+            + ", ".join(which)
+            + (" moves no mass and has" if one else " move no mass and have")
+            + " no rotor inertia"
+        )
+    return ValueError(
+        f"simulate: B(q) of the dynamics provider (model) is singular at t = {t:.6g} s{where}; "
+        "add rotor inertia or mass, or lock them (Model.massless_joints)"
+    )
 
 
 def _call_controller(method, t, q, qd):

@@ -16,7 +16,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from .._fastpath import STATE_BOUND
-from .._validate import positive_float
+from .._validate import positive_float, real_array
 from ..dynamics import kinetic_energy, potential_energy
 from ..model import Model
 from ._integrators import (
@@ -53,16 +53,23 @@ _MAX_STEPS = 50_000_000
 
 
 def _vector(value, n, name) -> np.ndarray:
-    """A finite float64 (n,) array; ``ValueError`` naming ``name`` otherwise."""
-    try:
-        a = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be {n} numbers, got {value!r:.80}") from None
+    """An (n,) float64 state within ±STATE_BOUND, as every state is checked.
+
+    ``ValueError`` naming ``name`` for a wrong shape, NaN/inf, values beyond ±1e30, and
+    what NumPy would coerce silently (complex, masked, bool, string, object input).
+    """
+    a = real_array(value, name)
     if a.shape != (n,):
         raise ValueError(f"{name} must have shape ({n},), got shape {a.shape}")
     if not np.isfinite(a).all():
         raise ValueError(f"{name} contains non-finite values (NaN or inf)")
-    return np.ascontiguousarray(a)
+    big = np.abs(a).max(initial=0.0)
+    if big > STATE_BOUND:
+        raise ValueError(
+            f"{name} has values up to {big:.3g}, out of the accepted range "
+            f"±{STATE_BOUND:g} (docs/conventions.md, 'Accepted ranges')"
+        )
+    return np.array(a, dtype=np.float64, order="C")  # a copy: the caller's array is kept
 
 
 def _plant(model, actuators):
@@ -77,10 +84,23 @@ def _plant(model, actuators):
 
 
 def _time_grid(t_final, dt) -> np.ndarray:
-    """Sample times 0, dt, ..., t_final (the last interval may be shorter)."""
-    steps = math.ceil(t_final / dt - 1e-9)
-    if steps > _MAX_STEPS:
-        raise ValueError(f"t_final / dt = {t_final / dt:.3g} steps is too many")
+    """Sample times 0, dt, ..., t_final (the last interval may be shorter).
+
+    At least one step and at most ``_MAX_STEPS``: a ``t_final`` of at most 1e-9 dt
+    would give no step (one sample, at t_final instead of 0), so it is refused.
+    """
+    ratio = t_final / dt  # finite or inf, both positive
+    if ratio > _MAX_STEPS:
+        raise ValueError(
+            f"t_final / dt = {ratio:.3g} steps is too many (t_final = {t_final:g} s, "
+            f"dt = {dt:g} s; at most {_MAX_STEPS:g} steps)"
+        )
+    steps = math.ceil(ratio - 1e-9)
+    if steps < 1:
+        raise ValueError(
+            f"t_final must be more than 1e-9 dt = {1e-9 * dt:g} s (at least one step of "
+            f"dt = {dt:g} s), got {t_final!r}"
+        )
     times = np.minimum(np.arange(steps + 1) * dt, t_final)
     times[-1] = t_final
     return times

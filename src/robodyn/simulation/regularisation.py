@@ -12,7 +12,7 @@ import warnings
 import numpy as np
 
 from .._validate import positive_float
-from ..dynamics import mass_matrix
+from ..dynamics import forward_dynamics, mass_matrix
 from ..model import Model
 
 __all__ = ["ADAPTIVE_METHODS", "FIXED_STEP_METHODS", "METHODS", "check_method", "choose_v_eps"]
@@ -41,7 +41,17 @@ def _has_coulomb(model: Model) -> bool:
 def _friction_rate(model: Model, q0) -> np.ndarray:
     """Per joint ``F_s (B⁻¹)_ii`` at q0 (1/s² per unit v_eps⁻¹): the regularised
     friction's linearised rate is this over v_eps."""
-    binv = np.linalg.inv(mass_matrix(model, q0, actuators=True))
+    try:
+        binv = np.linalg.inv(mass_matrix(model, q0, actuators=True))
+    except np.linalg.LinAlgError:
+        # B(q0) singular: forward_dynamics raises the error that names the massless
+        # joints (or the joint whose articulated inertia vanishes at q0).
+        zeros = np.zeros(model.n)
+        forward_dynamics(model, q0, zeros, zeros, actuators=True)
+        raise ValueError(
+            f"simulate: B(q0) of model {model.name!r} is singular (q0 = {q0!r}); add rotor "
+            "inertia or mass, or lock the joints that move none (Model.massless_joints)"
+        ) from None
     return np.maximum(model.coulomb_pos, model.coulomb_neg) * np.diag(binv)
 
 
