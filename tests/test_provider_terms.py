@@ -73,6 +73,9 @@ def test_the_model_provider_splits_gravity_and_springs(sprung, states):
     # The holding torque is the two together, the model's n(q, 0).
     hold = robodyn.inverse_dynamics(sprung, q, np.zeros_like(q), np.zeros_like(q))
     np.testing.assert_allclose(dyn.gravity_torque(q) + dyn.spring_torque(q), hold, 0, 1e-11)
+    for bad in (np.zeros(5), np.full(6, np.nan), "q"):
+        with pytest.raises(ValueError, match="q "):
+            dyn.spring_torque(bad)
     rigid = ModelDynamics(sprung, actuators=False)
     np.testing.assert_array_equal(rigid.spring_torque(q), np.zeros_like(q))
     np.testing.assert_array_equal(rigid.gravity_torque(q), dyn.gravity_torque(q))

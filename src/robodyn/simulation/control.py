@@ -80,8 +80,16 @@ def _joint_springs(model: Model, q, actuators: bool = True) -> np.ndarray:
     ``q`` ``(..., n)``; zeros when ``actuators`` is False (the rigid bodies alone).
 
     Exact and joint-local: the providers compute it analytically, never tabulate it.
+    ``ValueError`` naming ``q`` for another last axis or a non-finite value.
     """
-    qa = np.asarray(q, dtype=np.float64)
+    try:
+        qa = np.asarray(q, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"q must be an array of joint positions, got {q!r:.80}") from None
+    if qa.shape[-1:] != (model.n,):
+        raise ValueError(f"q must have shape ({model.n},) or (..., {model.n}), got {qa.shape}")
+    if not np.isfinite(qa).all():
+        raise ValueError("q contains non-finite values (NaN or inf)")
     if not actuators:
         return np.zeros(qa.shape)
     return model.stiffness * (qa - model.rest)
