@@ -247,6 +247,12 @@ def _torque_function(x):
 def compare(exact, simplified, trajectory) -> TorqueError:
     """Torque error of ``simplified`` against ``exact`` along ``trajectory``.
 
+    The whole torque Γ is compared, like with like (a Model's with its actuators:
+    friction and springs K (q − q_rest) included), so dropped springs show as their
+    K (q − q_rest); the term by term errors (B, G alone, springs, velocity terms) of a
+    numeric model or provider are
+    ``robodyn.simulation.simplification.dynamics_error``'s.
+
     Args:
         exact, simplified: symbolic results, Models (their numeric
             ``inverse_dynamics``), dynamics providers (``robodyn.LookupTable``,
