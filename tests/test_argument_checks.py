@@ -166,13 +166,13 @@ def _coulomb_hand():
 def test_simulate_massless_joint_with_coulomb_names_it(method):
     # Before: the fixed-step v_eps choice inverted B(q0): LinAlgError: Singular matrix.
     model = _coulomb_hand()
-    assert model.massless_joints == ("finger",)
     msg = _refused(
         lambda: robodyn.simulate(model, None, 0.01, np.zeros(2), method=method),
         "B(q) is singular",
         "'finger'",
     )
     assert "Model.massless_joints" in msg
+    assert model.massless_joints == ("finger",)
 
 
 @pytest.mark.parametrize("method", ["rk4", "DOP853"])
