@@ -151,6 +151,14 @@ def test_simulate_refuses_a_bad_initial_state_up_front(name, make):
     _refused(lambda: robodyn.simulate(PUMA, None, 0.01, args["q0"], args["qd0"]), name)
 
 
+@pytest.mark.parametrize(
+    "f_ext", [_complex(np.zeros((N, 6))), _masked(np.zeros((N, 6))), np.full((N, 6), 1e300)]
+)
+def test_simulate_refuses_a_bad_constant_f_ext(f_ext):
+    # Before: complex was coerced (ComplexWarning), 1e300 ran into the integration.
+    _refused(lambda: robodyn.simulate(PUMA, None, 0.01, Q, f_ext=f_ext), "f_ext")
+
+
 def _coulomb_hand():
     """A 2-joint arm whose second joint moves no mass; both joints have Coulomb friction."""
     b = ModelBuilder("hand")

@@ -145,8 +145,9 @@ def _finite_motion(q, qd, qdd, blame: str) -> None:
 def sinusoid(amplitude, frequency, duration, rate, *, offset=0.0) -> Trajectory:
     """``q = offset + amplitude · sin(2π · frequency · t)``, per joint.
 
-    ``amplitude`` and ``offset`` are numbers or (n,) vectors (rad or m); ``frequency`` in
-    Hz. The lectures' 1-DOF exercise uses amplitude 5, frequency 1.
+    ``amplitude`` and ``offset`` are numbers or (n,) vectors (rad or m) within ±1e30;
+    ``frequency`` in Hz, 0 to 1e9; ``duration`` (s) and ``rate`` (Hz) positive, at most
+    1e7 samples (:data:`MAX_SAMPLES`). The lectures' 1-DOF exercise uses amplitude 5, frequency 1.
     """
     amp, off = _vectors(amplitude=amplitude, offset=offset)
     freq = positive_float(frequency, "frequency", allow_zero=True, maximum=MAX_FREQUENCY)
