@@ -9,7 +9,7 @@ import numpy as np
 from ._describe import MAX_LENGTH, MAX_MASS, RANGES
 from ._validate import positive_float, real_array
 from .inertia import check_inertia, combine, rotate
-from .model import Model
+from .model import Model, ModelError
 
 __all__ = ["Payload", "with_payload"]
 
@@ -66,16 +66,20 @@ def with_payload(
 def _load(mass, com, inertia):
     """The payload's (mass, com (3,), inertia (3, 3)) checked as a description is.
 
-    ``ValueError`` naming ``payload`` and the field for what is not a real number in
-    the accepted ranges (docs/conventions.md): 0 <= mass <= 1e6 kg, |com| <= 1e4 m,
-    a physical inertia (:func:`robodyn.inertia.check_inertia`).
+    ``robodyn.ModelError`` (a ``ValueError``, as :func:`check_inertia` raises) naming
+    ``payload`` and the field for what is not a real number in the accepted ranges
+    (docs/conventions.md): 0 <= mass <= 1e6 kg, |com| <= 1e4 m, a physical inertia.
     """
-    m = positive_float(mass, "payload mass (kg)", allow_zero=True, maximum=MAX_MASS)
-    c = real_array(com, "payload com")
-    if c.shape != (3,) or not np.isfinite(c).all():
-        raise ValueError(f"payload com must be a finite (3,) vector, got {com!r}")
-    if np.abs(c).max() > MAX_LENGTH:
-        raise ValueError(f"payload com must lie within ±{MAX_LENGTH:g} m ({RANGES}), got {com!r}")
-    i = np.zeros((3, 3)) if inertia is None else real_array(inertia, "payload inertia")
+    try:
+        m = positive_float(mass, "mass", allow_zero=True, maximum=MAX_MASS)
+        c = real_array(com, "com")
+        i = np.zeros((3, 3)) if inertia is None else real_array(inertia, "inertia")
+    except ValueError as exc:
+        raise ModelError(f"payload: {exc} (kg, m, kg·m²; {RANGES})") from None
+    if c.shape != (3,) or not np.isfinite(c).all() or np.abs(c).max() > MAX_LENGTH:
+        raise ModelError(
+            f"payload com must be a finite (3,) vector within ±{MAX_LENGTH:g} m ({RANGES}), "
+            f"got {com!r}"
+        )
     m, i = check_inertia(m, i, "payload")
     return m, c, i
