@@ -46,6 +46,7 @@ def good():
         "t_final": 0.01,
         "q0": q,
         "amplitude": np.full(N, 0.2),
+        "offset": np.full(N, 0.1),
         "frequency": 0.5,
         "duration": 1.0,
         "rate": 50.0,
@@ -65,8 +66,13 @@ class _Zero:
         return np.zeros(N)
 
 
+def _sinusoid(a):
+    """sinusoid with an (n,) offset, so that an amplitude of another length is wrong."""
+    return T.sinusoid(a["amplitude"], a["frequency"], a["duration"], a["rate"], offset=a["offset"])
+
+
 def _report(a):
-    traj = T.sinusoid(a["amplitude"], a["frequency"], a["duration"], a["rate"])
+    traj = _sinusoid(a)
     return robodyn.torque_report(MODEL, traj, payload=a["payload"])
 
 
@@ -107,8 +113,8 @@ CASES = {
     ),
     "torque_report": (lambda a: _report(a).tau, ("payload",)),
     "sinusoid": (
-        lambda a: T.sinusoid(a["amplitude"], a["frequency"], a["duration"], a["rate"]).q,
-        ("amplitude", "frequency", "duration", "rate"),
+        lambda a: _sinusoid(a).q,
+        ("amplitude", "frequency", "duration", "rate", "offset"),
     ),
     "minimum_jerk": (
         lambda a: T.minimum_jerk(a["start"], a["goal"], a["duration"], a["rate"]).q,
@@ -128,7 +134,7 @@ SCALARS = {"t_final", "frequency", "duration", "rate", "payload"}
 FRAMES = {"frame"}
 OPTIONAL = {"q0"}  # None is the documented default
 # Trajectory generators take a number (the same for every joint) or an (n,) array.
-BROADCAST = {"amplitude", "start", "goal", "max_velocity", "max_acceleration"}
+BROADCAST = {"amplitude", "offset", "start", "goal", "max_velocity", "max_acceleration"}
 
 
 def _poisoned(base: np.ndarray, draw) -> tuple[object, bool]:
@@ -239,7 +245,8 @@ def hostile_value(draw, arg: str):
     value, refuse = _poisoned(np.asarray(good()[arg]), draw)
     if value is None and arg in OPTIONAL:
         refuse = False
-    if arg in BROADCAST and np.ndim(value) == 0 and not isinstance(value, str):
+    # Only the "scalar" kind is a number; np.ndim() would raise on the ragged list.
+    if arg in BROADCAST and isinstance(value, np.floating):
         refuse = False
     return value, refuse
 
@@ -273,33 +280,13 @@ def check(case: str, arg: str, value, must_refuse: bool) -> None:
     assert _finite(result), f"{case}({arg}={value!r}) returned non-finite numbers"
 
 
-# Known defects: (case, argument) -> reason; non-strict xfails until they are fixed
-# (the inputs and messages are in the fuzz findings).
-_A1 = "complex / masked wrench accepted; str / ragged give NumPy's message (findings A1)"
-_A2 = "target_pose: complex and masked arrays accepted silently (findings A2)"
-_A3 = "simulate: t_final=5e-324 AttributeError; q0=1e300 RuntimeError (findings A3)"
-_A4 = "trajectory generators: coercions, TypeErrors, messages naming no argument (A4)"
-_A5 = "payload: TypeError or a message that does not name payload (findings A5)"
-KNOWN: dict[tuple[str, str], str] = {
-    ("static_torques", "wrench"): _A1,
-    ("inverse_kinematics", "target_pose"): _A2,
-    ("simulate", "t_final"): _A3,
-    ("simulate", "q0"): _A3,
-    ("torque_report", "payload"): _A5,
-    **{
-        (fn, arg): _A4
-        for fn in ("sinusoid", "minimum_jerk", "trapezoidal")
-        for arg in CASES[fn][1]
-    },
-}
-
-
+# Findings A1-A5 (static_torques wrench, inverse_kinematics target_pose, simulate,
+# torque_report payload, the trajectory generators) were xfails here until fixed on
+# 2026-12-15; every case is now strict.
 def _params():
     for case, (_, args, *_rest) in CASES.items():
         for arg in args:
-            reason = KNOWN.get((case, arg))
-            marks = [pytest.mark.xfail(reason=reason, strict=False)] if reason else []
-            yield pytest.param(case, arg, id=f"{case}-{arg}", marks=marks)
+            yield pytest.param(case, arg, id=f"{case}-{arg}")
 
 
 @pytest.mark.parametrize(("case", "arg"), list(_params()))
@@ -399,19 +386,14 @@ def _check_model(where: str, field: str, value, refuse: bool, build) -> None:
     assert _finite(tau), f"{where}({field}={value!r}): inverse dynamics not finite"
 
 
-# Known defects: (builder, field) -> reason; non-strict xfails until they are fixed.
-# (B1-B4 of the findings, fixed on 2026-12-15, were listed here.)
-KNOWN_FIELDS: dict[tuple[str, str], str] = {}
-
-
-def _field_params(where: str, names_):
+# Findings B1-B4 (from_dh rows, ModelBuilder.add_joint fields) were xfails here until
+# fixed on 2026-12-15.
+def _field_params(names_):
     for name in names_:
-        reason = KNOWN_FIELDS.get((where, name))
-        marks = [pytest.mark.xfail(reason=reason, strict=False)] if reason else []
-        yield pytest.param(name, id=name, marks=marks)
+        yield pytest.param(name, id=name)
 
 
-@pytest.mark.parametrize("field", list(_field_params("from_dh", FIELDS)))
+@pytest.mark.parametrize("field", list(_field_params(FIELDS)))
 @SETTINGS
 @given(data=st.data())
 def test_from_dh_hostile_field(field, data):
@@ -422,7 +404,7 @@ def test_from_dh_hostile_field(field, data):
     _check_model("from_dh", field, value, refuse, lambda: robodyn.from_dh(rows))
 
 
-@pytest.mark.parametrize("field", list(_field_params("ModelBuilder", BUILDER_FIELDS)))
+@pytest.mark.parametrize("field", list(_field_params(BUILDER_FIELDS)))
 @SETTINGS
 @given(data=st.data())
 def test_model_builder_hostile_field(field, data):

@@ -3,8 +3,7 @@
 Every file of ``tests/fuzz/corpus/<target>/`` goes through the same target function
 the atheris harness runs (``targets.py``; URDFs by bytes, ``str`` and path). Allowed
 outcomes: finite results, or ``ModelError`` / ``ValueError`` with a message
-(docs/errors.md). Inputs that still break the contract are listed in ``KNOWN`` with
-the defect they show (tracked in the fuzz findings) and run as non-strict xfails.
+(docs/errors.md). Every replay is strict: an input that breaks the contract fails.
 
 File names: ``hand-*`` written by hand for one defect class each, ``found-*`` inputs
 with which the fuzzer broke the contract, ``cov-*`` inputs that reached new coverage
@@ -20,17 +19,11 @@ import targets
 
 CORPUS = pathlib.Path(__file__).resolve().parent / "corpus"
 
-# file name -> the defect it shows; xfail(strict=False) until the fix lands.
-KNOWN: dict[str, str] = {}
-
 
 def _cases():
     for target in sorted(targets.TARGETS):
         for path in sorted((CORPUS / target).iterdir()):
-            marks = []
-            if path.name in KNOWN:
-                marks.append(pytest.mark.xfail(reason=KNOWN[path.name], strict=False))
-            yield pytest.param(target, path, id=f"{target}/{path.name}", marks=marks)
+            yield pytest.param(target, path, id=f"{target}/{path.name}")
 
 
 def test_corpus_is_small():
