@@ -351,3 +351,90 @@ def test_mimic_in_range_is_kept():
     model = robodyn.load_urdf(_URDF.replace("MUL", "-1e6").replace("OFF", "0.5"))
     (m,) = model.mimic
     assert (m.joint, m.mimicked, m.multiplier, m.offset) == (1, 0, -1e6, 0.5)
+
+
+# --------------------------------------------------------------------------- H10 small gaps
+
+
+def _two_joints():
+    b = ModelBuilder("mimic")
+    b.add_joint("a", mass=1.0, com=(0.1, 0, 0))
+    b.add_joint("b", parent="a", mass=1.0, com=(0.1, 0, 0))
+    return b
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("multiplier", 1 + 2j),  # before: bare TypeError from float()
+        ("multiplier", "abc"),  # before: "could not convert string to float: 'abc'"
+        ("multiplier", np.complex128(2.0)),  # before: accepted, ComplexWarning
+        ("multiplier", True),
+        ("offset", None),  # before: bare TypeError
+        ("offset", np.nan),
+        ("multiplier", 2e6),  # |multiplier| <= MAX_MIMIC = 1e6 (docs/conventions.md)
+    ],
+)
+def test_add_mimic_names_the_joint_and_the_field(field, value):
+    b = _two_joints()
+    kw = {"multiplier": 1.0, "offset": 0.0, field: value}
+    with pytest.raises(robodyn.ModelError) as info:
+        b.add_mimic("b", "a", **kw)
+    assert "joint 'b'" in str(info.value) and field in str(info.value), str(info.value)
+
+
+def test_add_mimic_keeps_valid_values_as_floats():
+    b = _two_joints()
+    b.add_mimic("b", "a", np.float32(0.5), 1)
+    (m,) = b.build().mimic
+    assert (m.joint, m.mimicked, m.multiplier, m.offset) == (1, 0, 0.5, 1.0)
+    assert type(m.multiplier) is float and type(m.offset) is float
+
+
+@pytest.mark.parametrize("field", ["gear_ratio", "viscous", "coulomb_pos", "rest"])
+@pytest.mark.parametrize("value", [np.complex128(0.5 + 1j), np.complex128(0.5)])
+def test_actuator_complex_numpy_scalar_is_refused(field, value):
+    # Before: np.complex128 is an np.number, so it passed and float() dropped 1j.
+    b = ModelBuilder("act")
+    b.add_joint("j1", mass=1.0, com=(0.1, 0, 0), actuator=Actuator(**{field: value}))
+    with pytest.raises(robodyn.ModelError) as info:
+        b.build()
+    assert "joint 'j1'" in str(info.value) and field in str(info.value), str(info.value)
+
+
+@pytest.mark.parametrize(
+    "q0",
+    [np.zeros(N + 1), np.full(N, np.nan), np.full(N, 1e31), _complex(Q), "abc", np.zeros((2, N))],
+    ids=["length", "nan", "1e31", "complex", "str", "batch"],
+)
+@pytest.mark.parametrize("method", ["rk4", "DOP853"])
+def test_choose_v_eps_checks_q0(q0, method):
+    # Before: q0 went unchecked into mass_matrix (or was not looked at, for DOP853).
+    from robodyn.simulation.regularisation import choose_v_eps
+
+    model = robodyn.models.load("puma560").replace(actuators=[Actuator(coulomb_pos=0.5)] * N)
+    _refused(lambda: choose_v_eps(model, q0, method=method, dt=1e-3), "q0")
+
+
+def test_choose_v_eps_still_returns_the_automatic_value():
+    from robodyn.simulation.regularisation import choose_v_eps
+
+    model = PUMA.replace(actuators=[Actuator(coulomb_pos=0.5)] * N)
+    assert choose_v_eps(model, Q, method="DOP853", dt=1e-3) == 1e-3  # _AUTO_V_EPS
+    assert choose_v_eps(PUMA.replace(actuators=[Actuator()] * N), Q, method="rk4", dt=1e-3) is None
+
+
+@pytest.mark.parametrize(
+    ("allow_zero", "text"),
+    [
+        (True, "x must be a finite number in [0, 1e+06], got 2000000.0"),
+        (False, "x must be a finite number in (0, 1e+06], got 2000000.0"),
+    ],
+)
+def test_positive_float_states_an_interval(allow_zero, text):
+    # Before: "x must be a finite number >= 0 <= 1e+06".
+    from robodyn._validate import positive_float
+
+    with pytest.raises(ValueError) as info:
+        positive_float(2e6, "x", allow_zero=allow_zero, maximum=1e6)
+    assert str(info.value) == text

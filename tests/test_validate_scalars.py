@@ -35,7 +35,7 @@ def test_accepted_values_and_bounds():
     for call, match in (
         (lambda: positive_float(0.0, "x"), "x must be a positive finite number, got 0.0"),
         (lambda: positive_float(-1e-300, "x", allow_zero=True), r"x must be a finite number >= 0"),
-        (lambda: positive_float(3.0, "x", maximum=2), r"x must be a positive finite number <= 2"),
+        (lambda: positive_float(3.0, "x", maximum=2), r"x must be a finite number in \(0, 2\]"),
         (lambda: positive_int(2.5, "k"), r"k must be an integer >= 1, got 2.5"),
         (lambda: positive_int(0, "k"), r"k must be an integer >= 1, got 0"),
         (lambda: positive_int(11, "k", maximum=10), r"k must be an integer >= 1 and <= 10"),

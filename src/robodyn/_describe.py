@@ -138,7 +138,9 @@ def check_actuators(model_name, names, acts, fields):
         raw = {f: neg if f == "coulomb_neg" else getattr(a, f) for f in fields}
         row = {}
         for f, v in raw.items():
-            if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.number)):
+            if isinstance(v, (bool, np.bool_, np.complexfloating)) or not isinstance(
+                v, (int, float, np.number)
+            ):
                 raise ModelError(f"{where} {f} must be a real number, got {v!r}")
             if not np.isfinite(v):
                 raise ModelError(f"{where} {f} must be finite, got {v!r}")
@@ -202,12 +204,20 @@ def check_mimic(model_name: str, names, mimic) -> tuple:
         ok = all(isinstance(x, (int, np.integer)) and not isinstance(x, bool) for x in (j, k))
         if not ok or not (0 <= j < n and 0 <= k < n) or j == k:
             raise ModelError(f"model {model_name!r}: invalid mimic relation {m!r}")
-        where = f"joint {names[j]!r}: mimic"
-        for field, bound in (("multiplier", MAX_MIMIC), ("offset", STATE_BOUND)):
-            v = getattr(m, field)
-            if isinstance(v, (bool, np.bool_, np.complexfloating)) or not isinstance(
-                v, (int, float, np.number)
-            ):
-                raise ModelError(f"{where} {field} must be a real number, got {v!r}")
-            bounded(v, bound, where, field)
+        check_mimic_fields(m.multiplier, m.offset, f"joint {names[j]!r}: mimic")
     return out
+
+
+def check_mimic_fields(multiplier, offset, where: str) -> tuple[float, float]:
+    """``(multiplier, offset)`` as floats: real numbers, ``|multiplier| <= MAX_MIMIC``
+    and ``|offset| <= STATE_BOUND``; ``ModelError`` naming ``where`` and the field."""
+    out = []
+    checks = (("multiplier", multiplier, MAX_MIMIC), ("offset", offset, STATE_BOUND))
+    for field, v, bound in checks:
+        if isinstance(v, (bool, np.bool_, np.complexfloating)) or not isinstance(
+            v, (int, float, np.number)
+        ):
+            raise ModelError(f"{where} {field} must be a real number, got {v!r}")
+        bounded(v, bound, where, field)
+        out.append(float(v))
+    return out[0], out[1]

@@ -180,9 +180,10 @@ def positive_float(value, name: str, *, allow_zero: bool = False, maximum=None) 
     """
     x = _as_float(value)
     if x is None or x < 0 or (x == 0 and not allow_zero) or (maximum is not None and x > maximum):
-        what = "a finite number >= 0" if allow_zero else "a positive finite number"
-        if maximum is not None:
-            what += f" <= {maximum:g}"
+        if maximum is None:
+            what = "a finite number >= 0" if allow_zero else "a positive finite number"
+        else:  # an interval: "[0, 1e+06]" with allow_zero, else "(0, 1e+06]"
+            what = f"a finite number in {'[' if allow_zero else '('}0, {maximum:g}]"
         raise ValueError(f"{name} must be {what}, got {value!r}")
     return x
 

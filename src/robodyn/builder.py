@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._describe import check_mimic_fields as _check_mimic_fields
 from ._describe import check_transform as _check_transform
 from ._describe import float_array as _float_array
 from .errors import ModelError
@@ -152,15 +153,17 @@ class ModelBuilder:
         self._frames.append(Frame(name, self._joint_ref(parent, where), t))
 
     def add_mimic(self, joint, mimicked, multiplier: float = 1.0, offset: float = 0.0) -> None:
-        """Record that ``joint`` mimics ``mimicked`` (kept, not enforced)."""
-        self._mimic.append(
-            Mimic(
-                self._joint_ref(joint, "mimic"),
-                self._joint_ref(mimicked, "mimic"),
-                float(multiplier),
-                float(offset),
-            )
-        )
+        """Record that ``joint`` mimics ``mimicked`` (kept, not enforced).
+
+        ``q[joint] = multiplier · q[mimicked] + offset``; ``multiplier`` a real number
+        within ±1e6, ``offset`` (rad or m) within ±1e30, else ``ModelError`` naming the
+        joint and the field.
+        """
+        j = self._joint_ref(joint, "mimic")
+        k = self._joint_ref(mimicked, "mimic")
+        name = self._joints[j].name if j >= 0 else joint
+        mult, off = _check_mimic_fields(multiplier, offset, f"joint {name!r}: mimic")
+        self._mimic.append(Mimic(j, k, mult, off))
 
     def build(self) -> Model:
         """Validate and freeze the description into a :class:`Model`."""

@@ -11,7 +11,7 @@ import warnings
 
 import numpy as np
 
-from .._validate import positive_float
+from .._validate import positive_float, state
 from ..dynamics import forward_dynamics, mass_matrix
 from ..model import Model
 
@@ -81,6 +81,15 @@ def _warn_if_unstable(model, q0, method, dt, x) -> None:
         )
 
 
+def _one_state(model: Model, q0) -> np.ndarray:
+    """``q0`` as a float64 (n,) array, checked as every state (``ValueError`` naming q0)."""
+    flat, lead = state(model, q0, "q0")
+    if lead:
+        got = (*lead, model.n)
+        raise ValueError(f"q0 must have shape ({model.n},) for model {model.name!r}, got {got}")
+    return flat[0]
+
+
 def choose_v_eps(model, q0, *, method: str, dt: float, v_eps="auto", actuators: bool = True):
     """The Coulomb regularisation velocity :func:`simulate` uses (``None``: none needed).
 
@@ -89,12 +98,16 @@ def choose_v_eps(model, q0, *, method: str, dt: float, v_eps="auto", actuators: 
     linearised rate ``F_s (B⁻¹)_ii(q0) / v_eps`` at a quarter of the method's stability
     bound ``h |λ| < 2.785`` (RK4) or ``2`` (semi-implicit Euler). A number is used as
     given (0: the exact, chattering ``sign`` law); a fixed step that the given value
-    makes unstable raises a ``RuntimeWarning``.
+    makes unstable raises a ``RuntimeWarning``. ``q0`` is one state (n,) within ±1e30,
+    checked as every ``q`` (``ValueError`` naming ``q0``) when ``model`` is a Model.
     """
     check_method(method)
     dt = positive_float(dt, "dt")
     x = _given_v_eps(v_eps)
-    if not isinstance(model, Model) or not actuators or not _has_coulomb(model):
+    if not isinstance(model, Model):
+        return None
+    q0 = _one_state(model, q0)
+    if not actuators or not _has_coulomb(model):
         return None
     if x is None:
         if method not in _STABLE:
