@@ -240,7 +240,9 @@ def forward_dynamics_sample(
         if with_actuators:
             d += armature(pk, i)
             ti -= passive_torque(pk, i, q[i], qd[i])
-        if not d > PIVOT_RTOL * scale:  # also d <= 0: the subtree moves no mass
+        # also d <= 0: the subtree moves no mass. Round-off in I^A - U Uᵀ/D can leave
+        # a diagonal entry slightly negative, so the threshold is never below 0.
+        if not d > max(PIVOT_RTOL * scale, 0.0):
             return i
         dinv = 1.0 / d
         ui = ti - sp
