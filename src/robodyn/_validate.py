@@ -73,6 +73,24 @@ def real_array(value, name: str) -> np.ndarray:
     return a.astype(np.float64, copy=False)
 
 
+def bounded_array(value, name: str) -> np.ndarray:
+    """:func:`real_array` whose entries are finite and within ±``STATE_BOUND`` (1e30).
+
+    The bound every state and wrench shares (docs/conventions.md, 'Accepted ranges'):
+    within it no kernel product can overflow. ``ValueError`` naming ``name`` otherwise.
+    """
+    a = real_array(value, name)
+    if not np.isfinite(a).all():
+        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
+    big = np.abs(a).max(initial=0.0)
+    if big > STATE_BOUND:
+        raise ValueError(
+            f"{name} has values up to {big:.3g}, out of the accepted range "
+            f"±{STATE_BOUND:g} (docs/conventions.md, 'Accepted ranges')"
+        )
+    return a
+
+
 _KIND_NAMES = {
     "c": "complex numbers (the imaginary part would be dropped)",
     "b": "bools",
@@ -207,3 +225,21 @@ def positive_int(value, name: str, *, minimum: int = 1, maximum=None) -> int:
         what = f"an integer >= {minimum}" + ("" if maximum is None else f" and <= {maximum}")
         raise ValueError(f"{name} must be {what}, got {value!r}")
     return k
+
+
+def threshold(value, name: str, unit: str) -> float | None:
+    """A finite threshold >= 0 in ``unit`` (e.g. "mass (kg)"), or None for "no threshold".
+
+    Shared by the simplifications (``drop_bodies_below``, ``drop_inertia_below``), so the
+    numeric and the symbolic ones accept the same values; ``ValueError`` naming ``name``.
+    """
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_, str, bytes)) or not isinstance(
+        value, (int, float, np.integer, np.floating)
+    ):
+        raise ValueError(f"{name} must be a {unit} value or None, got {value!r}")
+    limit = float(value)
+    if not (math.isfinite(limit) and limit >= 0):
+        raise ValueError(f"{name} must be a finite {unit} value >= 0, got {limit!r}")
+    return limit

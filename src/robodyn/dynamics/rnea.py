@@ -17,7 +17,7 @@ from numba import njit, prange, types
 
 from .. import _validate
 from .._batch import batch_kernel
-from .._fastpath import GRAVITY, JIT_DISABLED, NDARRAY, PACKED, STATE_BOUND, VECTOR, vector_ok
+from .._fastpath import GRAVITY, JIT_DISABLED, NDARRAY, PACKED, VECTOR, vector_ok
 from .._layout import AXIS, COM, INERTIA, KIND, MASS, PARENT
 from ..kinematics.jacobians import check_reference
 from ._actuators import armature, passive_torque
@@ -205,16 +205,7 @@ def wrench_values(value, name: str) -> np.ndarray:
     string, ragged), NaN/inf and entries beyond ±``STATE_BOUND`` (1e30, the bound of
     every state: larger forces could overflow the recursion), naming ``name``.
     """
-    w = _validate.real_array(value, name)
-    if not np.isfinite(w).all():
-        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
-    big = np.abs(w).max(initial=0.0)
-    if big > STATE_BOUND:
-        raise ValueError(
-            f"{name} has values up to {big:.3g}, out of the accepted range "
-            f"±{STATE_BOUND:g} (docs/conventions.md, 'Accepted ranges')"
-        )
-    return w
+    return _validate.bounded_array(value, name)
 
 
 def _run(model, q, qd, qdd, f_ext, gravity, actuators, keep):

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._fastpath import STATE_BOUND
-from .._validate import positive_float, real_array
+from .._validate import bounded_array, positive_float, real_array
 
 __all__ = [
     "Trajectory",
@@ -108,14 +108,7 @@ def _vector(value, name, n=None) -> np.ndarray:
     if a.ndim != 1 or (n is not None and a.shape[0] not in (1, n)):
         want = "a number or a (n,) vector" if n is None else f"a number or shape ({n},)"
         raise ValueError(f"{name} must be {want}, got shape {a.shape}")
-    if not np.isfinite(a).all():
-        raise ValueError(f"{name} contains non-finite values")
-    big = np.abs(a).max(initial=0.0)
-    if big > VALUE_BOUND:
-        raise ValueError(
-            f"{name} has values up to {big:.3g}, out of the accepted range ±{VALUE_BOUND:g} "
-            "(docs/conventions.md, 'Accepted ranges')"
-        )
+    a = bounded_array(a, name)
     return a if n is None else np.broadcast_to(a, (n,)).copy()
 
 
@@ -228,15 +221,7 @@ def _checked(value, name: str, shape=None) -> np.ndarray:
     a = real_array(value, name)
     if shape is not None and a.shape != shape:
         raise ValueError(f"{name} must have shape {shape}, got shape {a.shape}")
-    if not np.isfinite(a).all():
-        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
-    big = np.abs(a).max(initial=0.0)
-    if big > VALUE_BOUND:
-        raise ValueError(
-            f"{name} has values up to {big:.3g}, out of the accepted range ±{VALUE_BOUND:g} "
-            "(docs/conventions.md, 'Accepted ranges')"
-        )
-    return a
+    return bounded_array(a, name)
 
 
 def _via_points(points, times, velocities):

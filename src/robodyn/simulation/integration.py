@@ -16,7 +16,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from .._fastpath import STATE_BOUND
-from .._validate import positive_float, real_array
+from .._validate import bounded_array, positive_float, real_array
 from ..dynamics import kinetic_energy, potential_energy
 from ..dynamics.rnea import wrench_values
 from ..model import Model
@@ -62,14 +62,7 @@ def _vector(value, n, name) -> np.ndarray:
     a = real_array(value, name)
     if a.shape != (n,):
         raise ValueError(f"{name} must have shape ({n},), got shape {a.shape}")
-    if not np.isfinite(a).all():
-        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
-    big = np.abs(a).max(initial=0.0)
-    if big > STATE_BOUND:
-        raise ValueError(
-            f"{name} has values up to {big:.3g}, out of the accepted range "
-            f"±{STATE_BOUND:g} (docs/conventions.md, 'Accepted ranges')"
-        )
+    a = bounded_array(a, name)
     return np.array(a, dtype=np.float64, order="C")  # a copy: the caller's array is kept
 
 

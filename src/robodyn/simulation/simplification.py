@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .._validate import positive_float, positive_int
+from .._validate import positive_float, positive_int, threshold
 from ..dynamics import gravity_torque, mass_matrix, potential_energy
 from ..dynamics.friction import passive_torque
 from ..model import PRISMATIC, REVOLUTE, Model
@@ -112,23 +112,10 @@ def simplified(
     return model.replace(name=f"{model.name} (without {'; '.join(dropped)})", **changes)
 
 
-def _threshold(value, name: str, unit: str) -> float | None:
-    """A finite threshold >= 0 (``unit``) or None; ValueError naming ``name`` otherwise."""
-    if value is None:
-        return None
-    try:
-        limit = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a {unit} value or None, got {value!r}") from None
-    if not (np.isfinite(limit) and limit >= 0):
-        raise ValueError(f"{name} must be a finite {unit} value >= 0, got {limit!r}")
-    return limit
-
-
 def _drop_bodies(model: Model, mass_below, inertia_below) -> tuple[dict, list]:
     """Model.replace changes and notes for the body options (light bodies, small inertias)."""
-    mass_limit = _threshold(mass_below, "drop_bodies_below", "mass (kg)")
-    inertia_limit = _threshold(inertia_below, "drop_inertia_below", "inertia (kg·m²)")
+    mass_limit = threshold(mass_below, "drop_bodies_below", "mass (kg)")
+    inertia_limit = threshold(inertia_below, "drop_inertia_below", "inertia (kg·m²)")
     changes, dropped = {}, []
     mass, com, inertia = model.mass, model.com, model.inertia
     if mass_limit is not None:

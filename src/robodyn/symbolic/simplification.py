@@ -34,6 +34,8 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
+from .._validate import threshold
+
 __all__ = ["TorqueError", "compare", "simplify"]
 
 
@@ -109,24 +111,11 @@ def simplify(
     return dataclasses.replace(result, options=options)
 
 
-def _threshold(value, name: str, unit: str) -> float | None:
-    """A finite threshold >= 0 in ``unit``, or None; ValueError naming ``name``."""
-    if value is None:
-        return None
-    try:
-        limit = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a {unit} value or None, got {value!r}") from None
-    if not (np.isfinite(limit) and limit >= 0):
-        raise ValueError(f"{name} must be a finite {unit} value >= 0, got {limit!r}")
-    return limit
-
-
 def _body_changes(result, drop_bodies_below, drop_inertia_below) -> tuple[dict, list]:
     """View changes and notes of the body options (light bodies, small inertias)."""
     view, model = result.view, result.model
-    mass_limit = _threshold(drop_bodies_below, "drop_bodies_below", "mass (kg)")
-    inertia_limit = _threshold(drop_inertia_below, "drop_inertia_below", "inertia (kg·m²)")
+    mass_limit = threshold(drop_bodies_below, "drop_bodies_below", "mass (kg)")
+    inertia_limit = threshold(drop_inertia_below, "drop_inertia_below", "inertia (kg·m²)")
     changes, notes = {}, []
     if mass_limit is not None:
         light = [j for j in range(view.n) if model.mass[j] < mass_limit]
