@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import robodyn
+from cli_run import run_cli
 from robodyn import cli
 
 
@@ -77,20 +78,9 @@ def test_console_script_entry_point_runs():
     assert "one_dof_arm" in result.stdout
 
 
-def _run(*args, cwd=None):
-    return subprocess.run(
-        [sys.executable, "-m", "robodyn.cli", *args],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        check=False,
-        cwd=cwd,
-    )
-
-
 def test_report_writes_every_file(tmp_path):
     out = tmp_path / "report"
-    result = _run(
+    result = run_cli(
         "report",
         "puma560",
         "--trajectory",
@@ -142,7 +132,7 @@ def test_report_errors_are_one_line_and_write_nothing(tmp_path, args, message):
     bad.write_text("<robot name='x'><link name='a'/><joint name='j' type='revolute'>")
     out = tmp_path / "out"
     args = tuple(str(bad) if a == "BAD_URDF" else a for a in args)
-    result = _run(*args, "--out", str(out))
+    result = run_cli(*args, "--out", str(out))
     assert result.returncode != 0
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("robodyn: error:"), result.stderr
@@ -151,10 +141,10 @@ def test_report_errors_are_one_line_and_write_nothing(tmp_path, args, message):
 
 
 def test_models_and_help():
-    result = _run("models")
+    result = run_cli("models")
     assert result.returncode == 0 and "puma560" in result.stdout.split()
     for cmd in ((), ("report",), ("info",), ("models",)):
-        r = _run(*cmd, "--help")
+        r = run_cli(*cmd, "--help")
         assert r.returncode == 0 and "usage: robodyn" in r.stdout
 
 

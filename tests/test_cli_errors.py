@@ -21,6 +21,7 @@ import time
 import numpy as np
 import pytest
 
+from cli_run import run_cli
 from robodyn import _cli_output, cli
 
 PENDULUM = """<robot name="pendulum">
@@ -32,17 +33,6 @@ PENDULUM = """<robot name="pendulum">
 </robot>"""
 
 SINUSOID = ("report", "puma560", "--trajectory", "sinusoid", "--rate", "100")
-
-
-def _run(*args, cwd=None):
-    return subprocess.run(
-        [sys.executable, "-m", "robodyn.cli", *args],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        check=False,
-        cwd=cwd,
-    )
 
 
 def _one_error_line(stderr: str) -> str:
@@ -81,7 +71,7 @@ def test_unknown_encoding_urdf_is_one_line_not_a_traceback(tmp_path):
     # At 641f096: LookupError, a 19-line traceback and exit status 1.
     urdf = tmp_path / "klingon.urdf"
     urdf.write_text('<?xml version="1.0" encoding="klingon"?>\n' + PENDULUM)
-    result = _run("report", str(urdf), "--trajectory", "sinusoid", "--out", str(tmp_path / "o"))
+    result = run_cli("report", str(urdf), "--trajectory", "sinusoid", "--out", str(tmp_path / "o"))
     assert result.returncode == 2
     line = _one_error_line(result.stderr)
     assert "klingon.urdf: the encoding in the XML declaration cannot be read" in line
@@ -91,7 +81,7 @@ def test_unknown_encoding_urdf_is_one_line_not_a_traceback(tmp_path):
 def test_accel_1e300_is_refused_naming_the_option(tmp_path):
     # At 641f096: exit 0, inf in the table and null in report.json.
     out = tmp_path / "o"
-    result = _run("report", "puma560", "--accel", "1e300", "--out", str(out))
+    result = run_cli("report", "puma560", "--accel", "1e300", "--out", str(out))
     assert result.returncode == 2
     line = _one_error_line(result.stderr)
     # period 2π √(a / 1e300) with a ≈ 0.05 m (10 % of the PUMA's reach): about 1.4e-150 s
