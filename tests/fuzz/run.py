@@ -38,9 +38,12 @@ import robodyn  # noqa: E402
 # so they are skipped). atheris.instrument_imports works per top-level package, hence
 # the per-function patching.
 INSTRUMENTED = (
+    "robodyn.io._source",
     "robodyn.io.urdf",
     "robodyn.io.dh",
     "robodyn.model",
+    "robodyn.builder",
+    "robodyn._describe",
     "robodyn.inertia",
     "robodyn._validate",
 )
