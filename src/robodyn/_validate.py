@@ -80,14 +80,8 @@ def bounded_array(value, name: str) -> np.ndarray:
     within it no kernel product can overflow. ``ValueError`` naming ``name`` otherwise.
     """
     a = real_array(value, name)
-    if not np.isfinite(a).all():
-        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
-    big = np.abs(a).max(initial=0.0)
-    if big > STATE_BOUND:
-        raise ValueError(
-            f"{name} has values up to {big:.3g}, out of the accepted range "
-            f"±{STATE_BOUND:g} (docs/conventions.md, 'Accepted ranges')"
-        )
+    if not _np_within(a):
+        _range_error(a, name)
     return a
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate
-from .dynamics.rnea import gravity_torque, wrench_values
+from .dynamics.rnea import gravity_torque
 from .kinematics.jacobians import jacobian
 
 __all__ = ["static_torques"]
@@ -42,7 +42,7 @@ def static_torques(
         of the frame.
     """
     qs, lead = _validate.state(model, q, "q")
-    w = wrench_values(wrench, "wrench")
+    w = _validate.bounded_array(wrench, "wrench")
     if w.shape[-1:] != (6,) or w.shape[:-1] not in ((), lead):
         raise ValueError(f"wrench must have shape (6,) or {(*lead, 6)}, got shape {w.shape}")
     w = np.broadcast_to(w, (*lead, 6)).reshape(-1, 6)

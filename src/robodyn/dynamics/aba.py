@@ -345,8 +345,7 @@ def _forward_dynamics_batch(pk, q, qd, tau, fext, gravity, with_actuators, out, 
             )
 
 
-_NO_FEXT = np.zeros((0, 1, 6))
-# "no external wrench": never read (fs = -1)
+_NO_FEXT = np.zeros((0, 1, 6))  # "no external wrench": never read (fs = -1)
 
 
 @njit(

@@ -173,7 +173,7 @@ def body_wrenches(model, f_ext, q, lead) -> np.ndarray | None:
         poses = forward_kinematics(model, q)
         for frame, wrench in f_ext.items():
             k = model.frame_index(frame)
-            w = wrench_values(wrench, f"f_ext[{frame!r}]")
+            w = _validate.bounded_array(wrench, f"f_ext[{frame!r}]")
             if w.shape[-1:] != (6,) or w.shape[:-1] not in ((), lead):
                 raise ValueError(
                     f"f_ext[{frame!r}] must have shape (6,) or {(*lead, 6)}, got {w.shape}"
@@ -189,23 +189,13 @@ def body_wrenches(model, f_ext, q, lead) -> np.ndarray | None:
             out[:, b, :3] += force
             out[:, b, 3:] += moment
         return out
-    w = wrench_values(f_ext, "f_ext")
+    w = _validate.bounded_array(f_ext, "f_ext")
     if w.shape != (*lead, n, 6):
         raise ValueError(
             f"f_ext must have shape {(*lead, n, 6)} (one body-frame wrench per body) or be "
             f"a {{frame: wrench}} mapping, got shape {w.shape}"
         )
     return np.ascontiguousarray(w.reshape(count, n, 6))
-
-
-def wrench_values(value, name: str) -> np.ndarray:
-    """``value`` as a float64 array of wrench entries (N, N·m), any shape.
-
-    Refuses what :func:`robodyn._validate.real_array` refuses (complex, masked, bool,
-    string, ragged), NaN/inf and entries beyond ±``STATE_BOUND`` (1e30, the bound of
-    every state: larger forces could overflow the recursion), naming ``name``.
-    """
-    return _validate.bounded_array(value, name)
 
 
 def _run(model, q, qd, qdd, f_ext, gravity, actuators, keep):

@@ -17,7 +17,7 @@ from .._compat import trapezoid
 from .._describe import MAX_MASS
 from .._validate import positive_float
 from ..dynamics.friction import coulomb_torque
-from ..dynamics.rnea import inverse_dynamics, motor_torques
+from ..dynamics.rnea import gravity_torque, inverse_dynamics, motor_torques
 from ..model import Model
 from ..motion.trajectory import Trajectory, check_limits
 from ..payload import Payload, with_payload
@@ -155,7 +155,7 @@ def torque_report(model: Model, trajectory: Trajectory, *, payload=None) -> Torq
         "inertial": inverse_dynamics(model, q, zero, qdd, gravity=no_g, actuators=False)
         + model.armature * qdd,
         "coriolis": inverse_dynamics(model, q, qd, zero, gravity=no_g, actuators=False),
-        "gravity": inverse_dynamics(model, q, zero, zero, actuators=False),
+        "gravity": gravity_torque(model, q),
         "friction": model.viscous * qd + coulomb_torque(model, qd),
         "spring": model.stiffness * (q - model.rest),
     }

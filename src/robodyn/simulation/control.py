@@ -50,6 +50,7 @@ import numpy as np
 
 from ..dynamics import gravity_torque, inverse_dynamics, mass_matrix
 from ..dynamics.friction import coulomb_torque, passive_torque
+from ..identification.linear_model import spring_torque
 from ..model import Model
 from ..motion.trajectory import Trajectory
 
@@ -77,22 +78,13 @@ _PROVIDER_METHODS = (
 
 def _joint_springs(model: Model, q, actuators: bool = True) -> np.ndarray:
     """The joint springs' torque K (q − q_rest) ``(..., n)`` (N·m, N) of ``model`` at
-    ``q`` ``(..., n)``; zeros when ``actuators`` is False (the rigid bodies alone).
+    ``q`` ``(..., n)`` (:func:`robodyn.identification.spring_torque`, which checks ``q``
+    as every state is checked); zeros when ``actuators`` is False (the rigid bodies alone).
 
     Exact and joint-local: the providers compute it analytically, never tabulate it.
-    ``ValueError`` naming ``q`` for another last axis or a non-finite value.
     """
-    try:
-        qa = np.asarray(q, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"q must be an array of joint positions, got {q!r:.80}") from None
-    if qa.shape[-1:] != (model.n,):
-        raise ValueError(f"q must have shape ({model.n},) or (..., {model.n}), got {qa.shape}")
-    if not np.isfinite(qa).all():
-        raise ValueError("q contains non-finite values (NaN or inf)")
-    if not actuators:
-        return np.zeros(qa.shape)
-    return model.stiffness * (qa - model.rest)
+    tau = spring_torque(model, q)
+    return tau if actuators else np.zeros_like(tau)
 
 
 def _without_coulomb(model: Model) -> Model:
@@ -120,7 +112,7 @@ class ModelDynamics:
     this provider is the plant exactly as simulated.
     """
 
-    def __init__(self, model: Model, actuators: bool = True, v_eps: float | None = None):
+    def __init__(self, model: Model, *, actuators: bool = True, v_eps: float | None = None):
         if not isinstance(model, Model):
             raise ValueError(f"model must be a robodyn.Model, got {type(model).__name__}")
         if v_eps is not None and not (np.isfinite(v_eps) and v_eps > 0):
@@ -218,7 +210,7 @@ class Reference:
     zero velocity and acceleration.
     """
 
-    def __init__(self, reference, name: str = "reference"):
+    def __init__(self, reference, *, name: str = "reference"):
         self._traj = None
         self._fn = None
         if isinstance(reference, Trajectory):
@@ -375,7 +367,7 @@ class PID:
 
     sampled = True
 
-    def __init__(self, kp, ki, kd, reference, integral_limit=np.inf):
+    def __init__(self, kp, ki, kd, reference, *, integral_limit=np.inf):
         self.reference = _reference_for(reference)
         self.n = self.reference.n
         self.kp = _gain(kp, self.n, "kp")
@@ -425,7 +417,7 @@ class GravityCompensatedPD:
         actuators: used when ``model`` is a Model (see :class:`ModelDynamics`).
     """
 
-    def __init__(self, model, kp, kd, reference, actuators: bool = True):
+    def __init__(self, model, kp, kd, reference, *, actuators: bool = True):
         _model_based(self, model, kp, kd, reference, actuators)
 
     def torque(self, t, q, qd) -> np.ndarray:
@@ -453,7 +445,7 @@ class ComputedTorque:
         actuators: used when ``model`` is a Model (see :class:`ModelDynamics`).
     """
 
-    def __init__(self, model, kp, kd, reference, actuators: bool = True):
+    def __init__(self, model, kp, kd, reference, *, actuators: bool = True):
         _model_based(self, model, kp, kd, reference, actuators)
 
     def torque(self, t, q, qd) -> np.ndarray:
@@ -477,7 +469,7 @@ class FeedForwardPD:
         actuators: used when ``model`` is a Model (see :class:`ModelDynamics`).
     """
 
-    def __init__(self, model, kp, kd, reference, actuators: bool = True):
+    def __init__(self, model, kp, kd, reference, *, actuators: bool = True):
         _model_based(self, model, kp, kd, reference, actuators)
 
     def torque(self, t, q, qd) -> np.ndarray:

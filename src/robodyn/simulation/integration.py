@@ -18,7 +18,6 @@ import numpy as np
 from .._fastpath import STATE_BOUND
 from .._validate import bounded_array, positive_float, real_array
 from ..dynamics import kinetic_energy, potential_energy
-from ..dynamics.rnea import wrench_values
 from ..model import Model
 from ._integrators import (
     Diverged,
@@ -120,7 +119,7 @@ def _external(f_ext, provider, n):
         raise ValueError("f_ext needs a robodyn.Model as the plant, not a dynamics provider")
     if f_ext is None or callable(f_ext) or isinstance(f_ext, Mapping):
         return f_ext
-    f_ext = wrench_values(f_ext, "f_ext")  # real, finite, within ±1e30
+    f_ext = bounded_array(f_ext, "f_ext")  # real, finite, within ±1e30
     if f_ext.shape != (n, 6):
         raise ValueError(
             f"f_ext must be a finite ({n}, 6) array, a {{frame: wrench}} mapping or a "
