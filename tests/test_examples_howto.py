@@ -1,0 +1,59 @@
+"""The how-to pages (examples/howto/NN_*.py) run and exit 0.
+
+Each script asserts its own numbers (closed forms written in the script: the actuator
+part N² I_m q̈ + F_v q̇ + F_s sgn(q̇), a payload's m g l, the drive's motor torque of
+docs/sizing.md, first-order convergence of a sampled controller, ...); this test runs
+them as a user would, each in a subprocess with matplotlib's Agg backend, in a
+temporary working directory, so a failed assertion or an exception fails the test.
+The folder's scripts take about 15 s together with the Numba cache warm.
+"""
+
+import ast
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+FOLDER = ROOT / "examples" / "howto"
+SCRIPTS = sorted(FOLDER.glob("[0-9][0-9]_*.py"))
+EXPECTED = {
+    "01_load_your_robot.py",
+    "02_size_motors.py",
+    "03_simulate_a_controller.py",
+}
+
+
+def test_scripts_found():
+    """The folder holds the planned pages (guards against a glob that matches nothing)."""
+    assert EXPECTED <= {p.name for p in SCRIPTS}, SCRIPTS
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: p.name)
+def test_page_has_gallery_header(script):
+    """The module docstring starts with a reST title underlined with '=' and names the
+    lecture section it follows (sphinx-gallery renders it as the page's title)."""
+    doc = ast.get_docstring(ast.parse(script.read_text(encoding="utf-8")), clean=False)
+    assert doc is not None, f"{script.name}: no module docstring"
+    lines = doc.strip("\n").splitlines()
+    assert len(lines) >= 2 and set(lines[1]) == {"="}, lines[:2]
+    assert len(lines[1]) >= len(lines[0]), "the '=' line must be as long as the title"
+    assert "lecture" in doc and "seeds/00" in doc, f"{script.name}: no lecture section"
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: p.name)
+def test_page_runs(script, tmp_path):
+    """The script exits 0 (its asserts hold) within 120 s."""
+    env = dict(os.environ, MPLBACKEND="Agg")
+    proc = subprocess.run(
+        [sys.executable, str(script)],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-4000:]
+    assert list(tmp_path.iterdir()) == [], "a script wrote into its working directory"
