@@ -13,6 +13,16 @@ of those positions, stated per path:
 - open paths (line): ``numpy.gradient`` with second-order one-sided ends, applied
   to q then to q̇ (error ∝ dt²).
 
+Jerk and snap (``qddd``, ``qdddd``): a closed path of an open chain applies the same
+periodic difference to q̈, then to q⁽³⁾ (error ∝ dt⁴ again, plus the inverse
+kinematics' rounding, ~1e-14 rad, amplified by 1/dt³, 1/dt⁴; measured against a
+band-limited spectral derivative on the Panda and the UR5, 1 s period: q⁽⁴⁾ within
+1e-5 relative at 1 kHz and 250 Hz, 3e-5 at 100 Hz, where q̇ is within 1e-10 to
+1e-6). They grow as rate⁴ above a few kHz. A line has ``None``: repeated
+``numpy.gradient`` loses q⁽³⁾, q⁽⁴⁾ at the one-sided ends (errors of the order of
+the values themselves), and so does a closed chain (its passive joints' q⁽³⁾, q⁽⁴⁾
+would need the closure differentiated twice more).
+
 A closed path runs at constant angular rate ω from t = 0 (a steady cycle, moving at
 t = 0); ``peak_acceleration`` picks ω so that max |p̈| = ω² max(a, b) equals it.
 
@@ -288,7 +298,8 @@ def ellipse(
 
     The samples are spaced evenly over whole periods, so the rate is adjusted
     slightly from ``rate``. Raises ``ValueError`` if the ellipse is unreachable or the
-    timing is not given exactly once.
+    timing is not given exactly once. ``qddd``, ``qdddd``: by periodic differences
+    (module docstring) for an open chain, ``None`` for a closed chain.
     """
     progress = reporter(progress, "inverse kinematics")
     q_start = default_start(model, frame) if q0 is None else _vector(q0, "q0", model.n)
@@ -324,9 +335,11 @@ def ellipse(
         q, qd, qdd = _closed_path(
             model, frame, pos, t0[:3, :3], q_start, "the ellipse", t[1] - t[0], progress
         )
+        jerk = snap = None
     else:
         q = _solve_path(model, frame, pos, t0[:3, :3], q_start, "the ellipse", True, progress)
         qd, qdd = _periodic_derivatives(q, t[1] - t[0])
+        jerk, snap = _periodic_derivatives(qdd, t[1] - t[0])
     desc = (
         f"ellipse {a:.3g} x {b:.3g} m, period {2 * np.pi / w:.3g} s, peak "
         f"acceleration {w * w * max(a, b):.4g} m/s²"
@@ -338,6 +351,8 @@ def ellipse(
         qdd,
         desc,
         {"frame": frame, "position": pos, "velocity": vel, "acceleration": acc},
+        qddd=jerk,
+        qdddd=snap,
     )
 
 
@@ -369,7 +384,8 @@ def line(
     s(τ) = 10τ³ − 15τ⁴ + 6τ⁵, τ = t / duration: rest to rest, orientation held at
     the frame's orientation in ``q0`` (default: inverse kinematics of ``start`` from
     :func:`default_start`; a closed chain: from ``model.q0``, the path by continuation).
-    ``progress``: as :func:`ellipse`'s.
+    ``progress``: as :func:`ellipse`'s. ``qddd`` and ``qdddd`` are ``None`` (the
+    differences lose them at the ends: module docstring).
     """
     progress = reporter(progress, "inverse kinematics")
     p0, p1 = _vector(start, "start", 3), _vector(end, "end", 3)

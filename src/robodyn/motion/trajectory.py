@@ -36,7 +36,10 @@ class Trajectory:
 
     ``description`` says how it was made; ``cartesian`` holds the Cartesian path of a
     frame when the trajectory came from one (``frame``, ``position`` (N, 3),
-    ``velocity``, ``acceleration``), else it is empty.
+    ``velocity``, ``acceleration``), else it is empty. ``qddd`` and ``qdddd`` (N, n)
+    are the jerk q⁽³⁾ and snap q⁽⁴⁾ (rad/s³, rad/s⁴; m/s³, m/s⁴ for prismatic joints)
+    where the generator gives them (each generator's docstring says how), else
+    ``None`` (e.g. :func:`trapezoidal`, whose jerk is impulsive).
     """
 
     t: np.ndarray
@@ -45,6 +48,8 @@ class Trajectory:
     qdd: np.ndarray
     description: str = ""
     cartesian: dict = field(default_factory=dict)
+    qddd: np.ndarray | None = None
+    qdddd: np.ndarray | None = None
 
     def __post_init__(self):
         n_samples = self.t.shape[0]
@@ -53,6 +58,13 @@ class Trajectory:
             if a.ndim != 2 or a.shape[0] != n_samples:
                 raise ValueError(
                     f"trajectory {name} must have shape ({n_samples}, n), got {a.shape}"
+                )
+        for name in ("qddd", "qdddd"):
+            a = getattr(self, name)
+            if a is not None and np.shape(a) != self.q.shape:
+                raise ValueError(
+                    f"trajectory {name} must be None or have q's shape {self.q.shape}, "
+                    f"got {np.shape(a)}"
                 )
 
     @property
@@ -141,13 +153,23 @@ def sinusoid(amplitude, frequency, duration, rate, *, offset=0.0) -> Trajectory:
     ``amplitude`` and ``offset`` are numbers or (n,) vectors (rad or m) within ±1e30;
     ``frequency`` in Hz, 0 to 1e9; ``duration`` (s) and ``rate`` (Hz) positive, at most
     1e7 samples (:data:`MAX_SAMPLES`). The lectures' 1-DOF exercise uses amplitude 5, frequency 1.
+    Jerk and snap are exact: ``q⁽³⁾ = −A ω³ cos ωt``, ``q⁽⁴⁾ = A ω⁴ sin ωt``.
     """
     amp, off = _vectors(amplitude=amplitude, offset=offset)
     freq = positive_float(frequency, "frequency", allow_zero=True, maximum=MAX_FREQUENCY)
     t = _times(duration, rate)
     w = 2 * np.pi * freq
     s, c = np.sin(w * t)[:, None], np.cos(w * t)[:, None]
-    return Trajectory(t, off + amp * s, amp * w * c, -amp * w * w * s, f"sinusoid {freq:g} Hz")
+    jerk, snap = -amp * w**3 * c, amp * w**4 * s  # <= 1e30 (2π 1e9)⁴ ~ 2e69: finite
+    return Trajectory(
+        t,
+        off + amp * s,
+        amp * w * c,
+        -amp * w * w * s,
+        f"sinusoid {freq:g} Hz",
+        qddd=jerk,
+        qdddd=snap,
+    )
 
 
 def _via_velocities(points, times):
@@ -174,6 +196,12 @@ def polynomial(points, times, rate, *, order: int = 5, velocities=None) -> Traje
         velocities: (k, n) joint velocities at the points; default zero at the ends and
             Craig's heuristic at via points (the mean of the adjacent slopes when they
             agree in sign, else zero).
+
+    The jerk ``qddd`` and snap ``qdddd`` are the polynomials' own derivatives, segment
+    by segment: piecewise constant jerk and zero snap for the cubic, piecewise
+    quadratic and linear for the quintic. They jump at the via points (a sample on a
+    point takes the segment that starts there), where the motion has no such
+    derivative. ``None`` if they overflow float64 (segments far shorter than 1 µs).
     """
     p, tv, v = _via_points(points, times, velocities)
     if order not in (3, 5) or isinstance(order, bool):
@@ -183,37 +211,58 @@ def polynomial(points, times, rate, *, order: int = 5, velocities=None) -> Traje
     T = (tv[seg + 1] - tv[seg])[:, None]
     s = ((t - tv[seg])[:, None]) / T
     p0, p1, v0, v1 = p[seg], p[seg + 1], v[seg] * T, v[seg + 1] * T
-    # Hermite bases on s in [0, 1] (velocities scaled to the unit interval).
+    derivs = []
+    with np.errstate(all="ignore"):  # an overflow is refused by name just below
+        for k, h in enumerate(_hermite_bases(s, order)):
+            derivs.append((h[0] * p0 + h[1] * v0 + h[2] * p1 + h[3] * v1) / T**k)
+    q, qd, qdd, jerk, snap = derivs
+    _finite_motion(q, qd, qdd, "points, times and velocities")
+    if not (np.isfinite(jerk).all() and np.isfinite(snap).all()):
+        jerk = snap = None
+    kind = "cubic" if order == 3 else "quintic"
+    return Trajectory(t, q, qd, qdd, f"{kind} through {p.shape[0]} points", qddd=jerk, qdddd=snap)
+
+
+def _hermite_bases(s, order: int) -> list[list]:
+    """The four Hermite bases (p0, v0, p1, v1 with velocities scaled to the unit
+    interval) on s ∈ [0, 1] and their derivatives 1..4 in s: five lists of four."""
+    one, zero = np.ones_like(s), np.zeros_like(s)
     if order == 3:
-        h = [2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2]
-        dh = [6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s]
-        ddh = [12 * s - 6, 6 * s - 4, -12 * s + 6, 6 * s - 2]
-    else:  # quintic with zero end accelerations
-        h = [
+        return [
+            [2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2],
+            [6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s],
+            [12 * s - 6, 6 * s - 4, -12 * s + 6, 6 * s - 2],
+            [12 * one, 6 * one, -12 * one, 6 * one],
+            [zero, zero, zero, zero],
+        ]
+    # quintic with zero end accelerations
+    return [
+        [
             1 - 10 * s**3 + 15 * s**4 - 6 * s**5,
             s - 6 * s**3 + 8 * s**4 - 3 * s**5,
             10 * s**3 - 15 * s**4 + 6 * s**5,
             -4 * s**3 + 7 * s**4 - 3 * s**5,
-        ]
-        dh = [
+        ],
+        [
             -30 * s**2 + 60 * s**3 - 30 * s**4,
             1 - 18 * s**2 + 32 * s**3 - 15 * s**4,
             30 * s**2 - 60 * s**3 + 30 * s**4,
             -12 * s**2 + 28 * s**3 - 15 * s**4,
-        ]
-        ddh = [
+        ],
+        [
             -60 * s + 180 * s**2 - 120 * s**3,
             -36 * s + 96 * s**2 - 60 * s**3,
             60 * s - 180 * s**2 + 120 * s**3,
             -24 * s + 84 * s**2 - 60 * s**3,
-        ]
-    with np.errstate(all="ignore"):  # an overflow is refused by name just below
-        q = h[0] * p0 + h[1] * v0 + h[2] * p1 + h[3] * v1
-        qd = (dh[0] * p0 + dh[1] * v0 + dh[2] * p1 + dh[3] * v1) / T
-        qdd = (ddh[0] * p0 + ddh[1] * v0 + ddh[2] * p1 + ddh[3] * v1) / T**2
-    _finite_motion(q, qd, qdd, "points, times and velocities")
-    kind = "cubic" if order == 3 else "quintic"
-    return Trajectory(t, q, qd, qdd, f"{kind} through {p.shape[0]} points")
+        ],
+        [
+            -60 + 360 * s - 360 * s**2,
+            -36 + 192 * s - 180 * s**2,
+            60 - 360 * s + 360 * s**2,
+            -24 + 168 * s - 180 * s**2,
+        ],
+        [360 - 720 * s, 192 - 360 * s, -360 + 720 * s, 168 - 360 * s],
+    ]
 
 
 def _checked(value, name: str, shape=None) -> np.ndarray:
@@ -241,7 +290,8 @@ def minimum_jerk(start, goal, duration, rate) -> Trajectory:
     """Rest-to-rest minimum-jerk motion: ``s(τ) = 10τ³ − 15τ⁴ + 6τ⁵`` (Flash & Hogan 1985).
 
     ``start``, ``goal``: numbers or (n,) vectors (rad, m); ``duration`` (s, > 0) and
-    ``rate`` (Hz, > 0) as for every generator.
+    ``rate`` (Hz, > 0) as for every generator. Jerk and snap are the quintic's own
+    (``qddd``, ``qdddd``: :func:`polynomial`); the jerk is nonzero at both ends.
     """
     q0, q1 = _vectors(start=start, goal=goal)
     duration = positive_float(duration, "duration")
@@ -252,7 +302,9 @@ def minimum_jerk(start, goal, duration, rate) -> Trajectory:
     except ValueError as exc:  # re-worded with this function's argument names
         msg = str(exc).replace("points, times and velocities", "start, goal and duration")
         raise ValueError(msg.replace("times and rate", "duration and rate")) from None
-    return Trajectory(traj.t, traj.q, traj.qd, traj.qdd, "minimum jerk")
+    return Trajectory(
+        traj.t, traj.q, traj.qd, traj.qdd, "minimum jerk", qddd=traj.qddd, qdddd=traj.qdddd
+    )
 
 
 def trapezoidal(start, goal, max_velocity, max_acceleration, rate) -> Trajectory:
@@ -261,7 +313,9 @@ def trapezoidal(start, goal, max_velocity, max_acceleration, rate) -> Trajectory
     Each joint's fastest profile under its ``max_velocity`` and ``max_acceleration``
     ((n,) or numbers, > 0) is computed; the slowest sets the duration, and the other
     joints cruise slower (same acceleration) so they arrive at the same time. A joint
-    that cannot reach its speed limit runs a triangular profile.
+    that cannot reach its speed limit runs a triangular profile. The acceleration is
+    piecewise constant, so the jerk is a train of impulses: ``qddd`` and ``qdddd`` are
+    ``None``.
     """
     q0, q1, vmax, amax = _vectors(
         start=start, goal=goal, max_velocity=max_velocity, max_acceleration=max_acceleration
