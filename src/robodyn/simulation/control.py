@@ -46,7 +46,10 @@ A :class:`robodyn.Model` is turned into one by :class:`ModelDynamics` (done
 automatically by :func:`as_dynamics`); simplified models
 (:func:`robodyn.simplified` returns a Model, :func:`robodyn.small_angle`
 a provider) and look-up tables (:func:`robodyn.lookup_table`) are used the same
-way. Nothing checks that a provider is exact: a controller given a wrong model simply
+way. An elastic-joint model (:class:`robodyn.dynamics.elastic.ElasticModel`) given to a
+model-based controller is used through its stiff-structure model ``model.rigid``: the
+model a designer who neglects the transmissions' elasticity would use. Nothing checks
+that a provider is exact: a controller given a wrong model simply
 controls worse, which is the point of :func:`robodyn.compare_control`.
 """
 
@@ -58,6 +61,7 @@ import numpy as np
 
 from ..closed.chain import is_closed
 from ..dynamics import gravity_torque, inverse_dynamics, mass_matrix
+from ..dynamics.elastic import ElasticModel
 from ..dynamics.friction import coulomb_torque, passive_torque
 from ..identification.linear_model import spring_torque
 from ..model import Model
@@ -325,8 +329,14 @@ def _model_based(controller, model, kp, kd, reference, actuators) -> None:
     """Set a model-based controller's provider, joint count, reference and PD gains.
 
     A closed chain's provider is :class:`ClosedChainDynamics` and the controller acts on
-    its actuated joints (``controller.joints``); otherwise on all (``joints`` None).
+    its actuated joints (``controller.joints``); otherwise on all (``joints`` None). An
+    elastic-joint model (:class:`robodyn.dynamics.elastic.ElasticModel`) is designed
+    for with its stiff-structure model ``model.rigid`` (bodies plus rotor inertia,
+    friction and springs: what a designer who neglects the transmissions' elasticity
+    would use).
     """
+    if isinstance(model, ElasticModel):
+        model = model.rigid
     if is_closed(model):
         controller.dynamics = ClosedChainDynamics(model, actuators=actuators)
         controller.joints = model.actuated
@@ -448,7 +458,8 @@ class GravityCompensatedPD:
     gains (Takegaki & Arimoto 1981, doi:10.1115/1.3139651).
 
     Args:
-        model: a :class:`robodyn.Model` or a dynamics provider.
+        model: a :class:`robodyn.Model` or a dynamics provider (an ElasticModel: its
+            ``rigid``).
         kp, kd: gains as for :class:`PD`.
         reference: the desired motion.
         actuators: used when ``model`` is a Model (see :class:`ModelDynamics`).
@@ -504,7 +515,8 @@ class FeedForwardPD:
     acts on the measured state only through the PD terms.
 
     Args:
-        model: a :class:`robodyn.Model` or a dynamics provider.
+        model: a :class:`robodyn.Model` or a dynamics provider (an ElasticModel: its
+            ``rigid``).
         kp, kd: gains as for :class:`PD` (N·m/rad, N·m·s/rad).
         reference: the desired motion.
         actuators: used when ``model`` is a Model (see :class:`ModelDynamics`).

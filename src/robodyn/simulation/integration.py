@@ -24,8 +24,9 @@ from .._validate import positive_float
 from ..closed.constraints import closure_residual
 from ..closed.dynamics import _baumgarte
 from ..dynamics import kinetic_energy, potential_energy
+from ..dynamics.elastic import ElasticModel
 from ..model import Model
-from . import _compiled_plan, _inputs, _rollouts
+from . import _compiled_plan, _elastic, _inputs, _rollouts
 from ._arguments import (
     check_controller,
     closed_start,
@@ -316,6 +317,7 @@ def simulate(
     baumgarte=DEFAULT_BAUMGARTE,
     keep="all",
     input: str = "joint",
+    feedback: str = "motor",
 ) -> SimulationResult:
     """Integrate the direct dynamic model ``q̈ = f_D(q, q̇, τ)`` with a controller in the loop.
 
@@ -400,11 +402,27 @@ def simulate(
     1 kHz: 0.091 rad/s, a creep of 0.07 rad/s); ``v_eps=0``: the exact ``sign`` law (it
     chatters). Frames and units of every quantity: ``docs/conventions.md``.
 
+    **Elastic joints** (``model`` an :class:`robodyn.dynamics.elastic.ElasticModel`, the
+    reduced elastic-joint model of that module): the state is ``(q, θ, q̇, θ̇)``, links
+    and motors (θ = θ_m / N, joint side), integrated with
+    :func:`robodyn.dynamics.elastic.elastic_forward_dynamics` by the same integrators
+    on the general path (no compiled loop). ``q0`` is (n,) (the links; the motors start
+    at :func:`~robodyn.dynamics.elastic.elastic_equilibrium`, the transmission carrying
+    the links' gravity) or (2n,) ``[q; θ]``; ``qd0`` (n,) (the motors move with the
+    links) or (2n,). ``feedback="motor"`` (default: the motor encoders) or ``"link"``
+    chooses the positions and velocities the controller sees; it commands the joint-side
+    motor torque τ (``input="motor"``: Γ_m, τ = N Γ_m). Coulomb friction acts on θ̇,
+    regularised as above (``v_eps="auto"`` sized on ``F_s / J_m``). The result's ``q``,
+    ``qd``, ``qdd`` are the links', ``motor_q``, ``motor_qd``, ``motor_qdd`` the motors',
+    ``tau`` the applied τ, the energies include the transmission springs. Not for an
+    elastic model: batches, ``f_ext``, ``actuators=False`` (each a ``ValueError``).
+
     Args:
         model: the plant: a :class:`robodyn.Model`, a closed chain
             (:class:`robodyn.closed.ClosedChain`, see below), or a dynamics provider
             (e.g. a small-angle model or a look-up table), whose direct model is then
-            ``q̈ = B(q)⁻¹ (τ − n(q, q̇))`` with its own friction law.
+            ``q̈ = B(q)⁻¹ (τ − n(q, q̇))`` with its own friction law, or an elastic-joint
+            model (see above).
         controller: an object with ``torque(t, q, qd) -> (n,)`` (see
             :mod:`robodyn.control`), a function ``tau(t)`` or ``tau(t, q, qd)``, open-loop
             torques (see above), or ``None`` for zero torque. ``reset()`` is called
@@ -431,6 +449,8 @@ def simulate(
             energies and joint-limit violations are those of the kept samples.
         input: ``"joint"`` (default: the controller commands joint torques Γ) or
             ``"motor"`` (it commands motor torques Γm; the joint gets N Γm, see above).
+        feedback: ``"motor"`` (default) or ``"link"``: what an elastic-joint model's
+            controller measures (see above); a rigid model takes only the default.
 
     A closed chain is integrated on its full state with the reduced direct model
     (:func:`robodyn.closed.forward_dynamics`, ``method="reduced"``) in which the
@@ -465,8 +485,10 @@ def simulate(
     o = SimpleNamespace(
         method=method, dt=dt, control_period=control_period, rtol=rtol, atol=atol,
         max_step=max_step, actuators=actuators, f_ext=f_ext, v_eps=v_eps, baumgarte=baumgarte,
-        input=input,
+        input=input, feedback=_elastic.check_feedback(feedback, model),
     )  # fmt: skip
+    if isinstance(model, ElasticModel):  # no batches (refused there)
+        return _elastic.simulate_elastic(model, controller, t_final, q0, qd0, o, keep, _integrate)
     count = _rollouts.batch_size(model, controller, q0, qd0)
     if count is None:
         setups = [_prepare(model, controller, t_final, q0, qd0, o)]

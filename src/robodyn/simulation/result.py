@@ -63,6 +63,13 @@ class SimulationResult:
         closure_residual: a closed chain's largest closure residual magnitude per
             sample (N,) (m for point rows, cosines for axis rows:
             ``robodyn.closed.closure_residual``); ``None`` for an open chain.
+        motor_q, motor_qd, motor_qdd: an elastic-joint model's
+            (:class:`robodyn.dynamics.elastic.ElasticModel`) motor positions,
+            velocities and accelerations on the joint side, ``θ = θ_m / N`` (N, n) (rad,
+            m, /s, /s²); ``None`` for a rigid model. For an elastic model ``q``, ``qd``,
+            ``qdd`` are the links', ``tau`` the applied joint-side motor torque
+            ``N Γ_m``, the energies :func:`robodyn.dynamics.elastic.elastic_energy`'s
+            (transmission springs included) and the limit report the links'.
     """
 
     t: np.ndarray
@@ -83,6 +90,9 @@ class SimulationResult:
     success: bool
     reason: str
     closure_residual: np.ndarray | None = None
+    motor_q: np.ndarray | None = None
+    motor_qd: np.ndarray | None = None
+    motor_qdd: np.ndarray | None = None
 
     @property
     def energy_drift(self) -> float:
