@@ -18,7 +18,7 @@ SCRIPTS = sorted((ROOT / "examples").glob("lecture_00[12]/[0-9][0-9]_*.py"))
 
 def test_scripts_found():
     """The folders hold the tutorials (guards against a glob that matches nothing)."""
-    assert len(SCRIPTS) >= 6, SCRIPTS
+    assert len(SCRIPTS) == 10, SCRIPTS
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: f"{p.parent.name}/{p.name}")
