@@ -133,7 +133,8 @@ for ax, model, sols, title, tgt in (
     (axes[0], arm2, ik2.q, "2R: both IK solutions", (x, y)),
     (axes[1], arm3, ik.q, "3R: both IK solutions (same φe)", target[:2]),
 ):
-    for q, style, label in zip(sols, ("-o", "--s"), ("θ2 > 0 (lecture's)", "θ2 < 0 (mirror)")):
+    labels = ("θ2 > 0 (lecture's)", "θ2 < 0 (mirror)")
+    for q, style, label in zip(sols, ("-o", "--s"), labels, strict=True):
         pts = joint_points(model, q)
         ax.plot(pts[:, 0], pts[:, 1], style, lw=2, label=label)
     ax.plot(*tgt, "k*", ms=12, label="target")

@@ -134,7 +134,8 @@ assert np.allclose(dets_p, det_puma(qp), atol=1e-12)
 
 # the shoulder factor is the wrist centre's distance from axis 1 (offset d3 removed)
 p = rd.frame_pose(puma, qp)[:, :3, 3]
-shoulder = a2 * np.cos(qp[:, 1]) + a3 * np.cos(qp[:, 1] + qp[:, 2]) - d4 * np.sin(qp[:, 1] + qp[:, 2])
+t23 = qp[:, 1] + qp[:, 2]
+shoulder = a2 * np.cos(qp[:, 1]) + a3 * np.cos(t23) - d4 * np.sin(t23)
 assert np.allclose(np.abs(shoulder), np.sqrt(p[:, 0] ** 2 + p[:, 1] ** 2 - d3**2), atol=1e-12)
 
 q_elbow = -np.arctan2(d4, a3)  # d4 c3 + a3 s3 = 0
@@ -155,7 +156,7 @@ for name, qs_ in (
 t3 = np.linspace(puma.q_min[2], puma.q_max[2], 61)
 t5 = np.linspace(puma.q_min[4], puma.q_max[4], 41)
 T3, T5 = np.meshgrid(t3, t5)
-grid = np.zeros(T3.shape + (6,))
+grid = np.zeros((*T3.shape, 6))
 grid[..., 1], grid[..., 2], grid[..., 4] = 0.3, T3, T5
 wp = rd.manipulability(puma, grid)
 assert np.allclose(wp, np.abs(det_puma(grid)), atol=1e-12)

@@ -147,7 +147,9 @@ def centroid_velocity_jacobian(qq):
 
 
 dt = 1e-6
-jdot = (centroid_velocity_jacobian(q + qd * dt) - centroid_velocity_jacobian(q - qd * dt)) / (2 * dt)
+jc_plus = centroid_velocity_jacobian(q + qd * dt)
+jc_minus = centroid_velocity_jacobian(q - qd * dt)
+jdot = (jc_plus - jc_minus) / (2 * dt)
 acc_ref = centroid_velocity_jacobian(q) @ qdd + jdot @ qd
 w2, a2 = qd.sum(), qdd.sum()
 ax_printed = -l1 * (qdd[0] * s1 + qd[0] ** 2 * c12) - lc2 * a2 * s12 - lc2 * w2**2 * c12
