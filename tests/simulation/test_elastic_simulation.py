@@ -205,3 +205,10 @@ def test_bad_arguments(args, kw, pattern):
 def test_link_feedback_on_a_rigid_model_is_refused():
     with pytest.raises(ValueError, match="feedback='link' needs an elastic-joint model"):
         robodyn.simulate(arm(), None, 0.01, [0.5], feedback="link")
+
+
+def test_a_diverging_fixed_step_is_a_runtime_error_with_the_time():
+    """rk4 at dt = 10 ms on a 1e5 N·m/rad transmission (ω ≈ 1500 rad/s, h ω ≈ 15 > 2.8)."""
+    em = elastic_model(arm(), stiffness=1e5)
+    with pytest.raises(RuntimeError, match=r"rk4 integration diverged near t = "):
+        robodyn.simulate(em, PD(1e3, 0.0, [0.2]), 50.0, [0.5], method="rk4", dt=1e-2)

@@ -12,12 +12,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._fastpath import STATE_BOUND
 from .._validate import positive_float
-from ..dynamics.elastic import ElasticModel, elastic_energy, elastic_equilibrium
+from ..dynamics.elastic import (
+    ElasticModel,
+    elastic_energy,
+    elastic_equilibrium,
+    transmission_torque,
+)
 from ..dynamics.elastic import elastic_forward_dynamics as _efd
 from . import _inputs, _rollouts
 from ._arguments import check_controller, hold_every, time_grid, vector
-from ._integrators import Diverged, _finite, controller_torque
+from ._integrators import Diverged, _finite, _in_range, controller_torque
 from .regularisation import _AUTO_MARGIN, _AUTO_V_EPS, _STABLE, _given_v_eps, check_method
 from .result import SimulationResult, limit_report
 
@@ -97,8 +103,9 @@ def _accelerations(emodel: ElasticModel, v_eps, counter):
         counter[0] += 1
         try:
             qdd, thdd = _efd(emodel, x[:n], v[:n], x[n:], v[n:], tau, v_eps=v_eps)
-        except ValueError:  # a state out of range is the divergence
-            if _finite(x, v):
+        except ValueError:  # a state, or the spring's torque, out of range: diverged
+            twist = transmission_torque(emodel, x[:n], v[:n], x[n:], v[n:])
+            if _finite(x, v) and _in_range(twist, STATE_BOUND):
                 raise
             raise Diverged(t) from None
         return np.concatenate((qdd, thdd))
