@@ -73,7 +73,7 @@ def test_transmission_damping_dissipates_monotonically():
     r = robodyn.simulate(em, None, 0.5, x0, v0, dt=5e-3, **TIGHT)
     steps = np.diff(r.energy)
     assert steps.max() <= 1e-9 * np.abs(r.energy).max()  # never increases (round-off)
-    assert r.energy[0] - r.energy[-1] > 0.1  # J: it did dissipate (measured 0.7)
+    assert r.energy[0] - r.energy[-1] > 0.1  # J: it did dissipate (measured 1.0)
 
 
 # --------------------------------------------------------------------------- rigid limit
@@ -81,8 +81,8 @@ def test_transmission_damping_dissipates_monotonically():
 
 def test_stiff_transmissions_converge_to_the_rigid_model():
     """PD (motor feedback) along a quintic move, rigid plant vs K = 1e4, 1e5, 1e6 N·m/rad:
-    max |q_elastic − q_rigid| falls as 1/K (measured 1.4e-4, 1.4e-5, 1.4e-6 rad: a ratio
-    of 10.0 per decade)."""
+    max |q_elastic − q_rigid| falls as 1/K (measured 1.59e-4, 1.59e-5, 1.59e-6 rad: a
+    ratio of 10.0 per decade)."""
     m = arm()
     pd = PD(40.0, 4.0, quintic_move)
     rigid = robodyn.simulate(m, pd, 0.5, [0.5], **TIGHT)
