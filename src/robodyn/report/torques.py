@@ -26,6 +26,8 @@ from .._validate import positive_float
 from ..closed import assemble, velocity_map
 from ..closed.chain import ClosedChain, is_closed
 from ..closed.dynamics import inverse_dynamics as closed_inverse_dynamics
+from ..dynamics.elastic import ElasticModel, elastic_model
+from ..dynamics.elastic_inverse import trajectory_inverse
 from ..dynamics.friction import coulomb_torque
 from ..dynamics.rnea import gravity_torque, inverse_dynamics, motor_torques
 from ..model import PRISMATIC, Model
@@ -154,12 +156,17 @@ class TorqueReport:
         return "\n".join(lines)
 
 
-def torque_report(model: Model, trajectory: Trajectory, *, payload=None) -> TorqueReport:
+def torque_report(model, trajectory: Trajectory, *, payload=None) -> TorqueReport:
     """The a-priori torques of ``trajectory`` on ``model`` (see :class:`TorqueReport`).
 
     Args:
-        model: the robot, with its actuators (gear ratios, rotor inertia, friction), or
-            a closed chain (:class:`robodyn.closed.ClosedChain`: its tree's actuators).
+        model: the robot, with its actuators (gear ratios, rotor inertia, friction), a
+            closed chain (:class:`robodyn.closed.ClosedChain`: its tree's actuators), or
+            an elastic-joint model (:class:`robodyn.dynamics.elastic.ElasticModel`): its
+            motor torques come from the elastic inverse model
+            (:mod:`robodyn.dynamics.elastic_inverse`; the trajectory must carry its jerk
+            and snap), the ``"inertial"`` term holds the rotor's J_m θ̈, ``"friction"``
+            acts on the motor speed θ̇, and so do the peak motor speed and the power.
         trajectory: a :class:`robodyn.trajectory.Trajectory` for this model. For a
             closed chain either over all the tree's joints (n columns: full states that
             satisfy the closure and its derivatives) or over the actuated joints only
@@ -173,10 +180,9 @@ def torque_report(model: Model, trajectory: Trajectory, *, payload=None) -> Torq
     model (or, for a closed chain, is not consistent, cannot be assembled, or crosses a
     parallel singularity).
     """
-    if payload is not None:
-        if not isinstance(payload, Payload):  # a mass, kg: checked by with_payload
-            payload = Payload(_payload_mass(payload))
-        model = _with_payload(model, payload)
+    model = loaded(model, payload)
+    if isinstance(model, ElasticModel):
+        return _elastic_report(model, trajectory)
     closed = model if is_closed(model) else None
     tree = model if closed is None else closed.tree
     if closed is not None:
@@ -195,6 +201,42 @@ def torque_report(model: Model, trajectory: Trajectory, *, payload=None) -> Torq
         sel = closed.actuated
         motor = tau / tree.gear_ratio[sel]
     return _report(model, tree, trajectory, tau, motor, terms, sel, names=_names(model))
+
+
+def loaded(model, payload):
+    """``model`` carrying ``payload`` (``torque_report``'s argument: None, a mass in kg or
+    a Payload); an elastic model carries it on its links, its transmissions kept."""
+    if payload is None:
+        return model
+    if not isinstance(payload, Payload):  # a mass, kg: checked by with_payload
+        payload = Payload(_payload_mass(payload))
+    if isinstance(model, ElasticModel):
+        rigid = _with_payload(model.rigid, payload)
+        return elastic_model(rigid, stiffness=model.stiffness, damping=model.damping)
+    return _with_payload(model, payload)
+
+
+def _elastic_report(emodel: ElasticModel, trajectory: Trajectory) -> TorqueReport:
+    """The report of an elastic-joint model: the motor torques of its inverse model, the
+    terms with the rotor inertia on θ̈ and the friction on θ̇, powers and motor speeds on θ̇."""
+    tree = emodel.rigid
+    check_limits(tree, trajectory)
+    el = trajectory_inverse(emodel, trajectory)
+    terms = _terms(tree, trajectory.q, trajectory.qd, trajectory.qdd)
+    terms["inertial"] += emodel.motor_inertia * (el.motor_qdd - trajectory.qdd)
+    terms["friction"] = tree.viscous * el.motor_qd + coulomb_torque(tree, el.motor_qd)
+    motor = motor_torques(tree, el.tau)
+    return _report(
+        emodel,
+        tree,
+        trajectory,
+        el.tau,
+        motor,
+        terms,
+        slice(None),
+        names=tree.joint_names,
+        motor_qd=el.motor_qd,
+    )
 
 
 def _with_payload(model, payload):
@@ -245,11 +287,13 @@ def _terms(model: Model, q, qd, qdd) -> dict:
     }
 
 
-def _report(model, tree, trajectory, tau, motor, terms, sel, *, names) -> TorqueReport:
+def _report(model, tree, trajectory, tau, motor, terms, sel, *, names, motor_qd=None):
     """The report from the torques (N, k) of the k reported joints ``sel`` of ``tree``
-    (``trajectory``: full states of ``tree``)."""
+    (``trajectory``: full states of ``tree``; ``motor_qd``: the motors' joint-side
+    speed where it is not q̇, an elastic model's θ̇)."""
     q, qd_j, qdd = (a[:, sel] for a in (trajectory.q, trajectory.qd, trajectory.qdd))
-    power = np.abs(tau * qd_j)
+    shaft = qd_j if motor_qd is None else motor_qd
+    power = np.abs(tau * shaft)
     t = trajectory.t
     energy = trapezoid(power, t, axis=0) if t.shape[0] > 1 else np.zeros(tau.shape[1])
 
@@ -278,7 +322,7 @@ def _report(model, tree, trajectory, tau, motor, terms, sel, *, names) -> Torque
         peak_motor_torque=peak(motor),
         rms_motor_torque=rms(motor),
         peak_speed=peak(qd_j),
-        peak_motor_speed=peak(qd_j * tree.gear_ratio[sel]),
+        peak_motor_speed=peak(shaft * tree.gear_ratio[sel]),
         peak_power=power.max(axis=0),
         energy=energy,
         torque_utilisation=t_util,
