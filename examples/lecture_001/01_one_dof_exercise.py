@@ -2,7 +2,7 @@
 The 1-DOF arm exercise: direct, inverse and chained models
 ==========================================================
 
-This tutorial follows lecture notes 001 (``/work/shared/seeds/001_*.txt``), sections
+This tutorial follows lecture notes 001 (``shared/seeds/001_e7e25e19ec95f092.txt``), sections
 "Modèle dynamique direct d'un axe de robot", "Modèle dynamique inverse d'un axe de
 robot" and "Exercise – 1 dof arm": the Simulink direct and inverse dynamic models of
 one robot axis with the parameter file ``SetParams1Arm.m``, done with robodyn.

@@ -2,7 +2,7 @@
 The general model Γ = B q̈ + G + C q̇ + F + K, term by term
 ============================================================
 
-This tutorial follows lecture notes 001 (``/work/shared/seeds/001_*.txt``), section
+This tutorial follows lecture notes 001 (``shared/seeds/001_e7e25e19ec95f092.txt``), section
 "Dynamics of robot manipulators / Organisation of the lecture, Part 3 –
 Implementation": "the general expression of each dynamic model may be given by
 Γ = B(q) q̈ + G(q) + C(q, q̇) + F(q, q̇) + K(q, q̇)". On the PUMA 560 (built-in

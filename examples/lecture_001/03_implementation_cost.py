@@ -2,7 +2,7 @@
 The cost of an implementation: recursion, closed form, generated code, look-up table
 ====================================================================================
 
-This tutorial follows lecture notes 001 (``/work/shared/seeds/001_*.txt``), section
+This tutorial follows lecture notes 001 (``shared/seeds/001_e7e25e19ec95f092.txt``), section
 "Dynamic Model implementation / Implementation": "there is no unique solution"; the
 goals are to reduce the computational cost by implementing the formulas recursively,
 or by look-up tables ("no need for real-time calculation of the matrices", "size of

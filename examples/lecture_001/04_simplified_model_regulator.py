@@ -2,7 +2,7 @@
 Simplified models compensated by the regulator
 ==============================================
 
-This tutorial follows lecture notes 001 (``/work/shared/seeds/001_*.txt``), section
+This tutorial follows lecture notes 001 (``shared/seeds/001_e7e25e19ec95f092.txt``), section
 "Dynamic Model implementation / Implementation", its third slide: "possibility of
 simplification: eliminate non-contributing expressions; sin θ = θ and cos θ = 1 for
 small θ; omit small masses and inertias; omit friction … Simplification introduces

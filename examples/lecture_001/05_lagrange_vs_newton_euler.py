@@ -2,7 +2,7 @@
 Lagrange and Newton-Euler on the two-link Cartesian arm
 =======================================================
 
-This tutorial follows lecture notes 001 (``/work/shared/seeds/001_*.txt``), sections
+This tutorial follows lecture notes 001 (``shared/seeds/001_e7e25e19ec95f092.txt``), sections
 "Lagrangian approach", "Example: 'Two-link cartesian arm'" (twice: Lagrange, then
 Newton-Euler) and "Discussion of the two methods". The built-in ``cartesian_2link`` is
 the lecture's arm: ``q = [d1 d2]ᵀ``, d1 vertical (along z), d2 horizontal (along x),

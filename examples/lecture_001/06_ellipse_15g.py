@@ -2,7 +2,7 @@
 A-priori torques along the 15 g ellipse with 1 kg
 =================================================
 
-This tutorial follows lecture notes 001 (``/work/shared/seeds/001_*.txt``), section
+This tutorial follows lecture notes 001 (``shared/seeds/001_e7e25e19ec95f092.txt``), section
 "Modèle dynamique inverse d'un axe de robot": "Exemples de couples dynamiques a priori
 suite à une trajectoire «Ellipse», 15g avec 1kg de charge", a table of Γmax and Γrms
 for motors 1, 2 and 3 of a three-motor pick-and-place robot (the slide's numbers are

@@ -2,7 +2,7 @@
 Inertia vectors, inertia scalars and the inertia matrix of a set of particles
 =============================================================================
 
-This tutorial follows lecture notes 002 (``/work/shared/seeds/002_*.txt``), section
+This tutorial follows lecture notes 002 (``shared/seeds/002_4a311b203e2718b2.txt``), section
 "Inertia Vectors and Inertia Scalars", equations (1) to (13): the inertia vector
 ``l_a = Σ m_i p_i × (n_a × p_i)`` of a set of particles relative to a point O, the
 inertia scalar ``I_ab = l_a · n_b = Σ m_i (p_i × n_a)·(p_i × n_b)``, moments and
@@ -70,7 +70,7 @@ assert abs(masses.sum() * k_a**2 - I_a) < tol  # eq. (7)
 # The inertia matrix and the change of unit vectors, eqs. (9)-(13)
 # ----------------------------------------------------------------
 # Entry (j, k) is I_jk = Σ m (p × n_j)·(p × n_k): for the frame's own axes it is the
-# familiar tensor Σ m (|p|² 1 − p pᵀ) (products of inertia with their minus sign).
+# familiar tensor Σ m ((pᵀp) 1 − p pᵀ) (products of inertia with their minus sign).
 Imat = rd.inertia.inertia_matrix(masses, p)
 print("I =\n", Imat)
 assert np.abs(Imat - [[i_scalar(a, b) for b in n] for a in n]).max() < tol  # eq. (13)
@@ -87,7 +87,7 @@ assert abs(I_ab - a @ Imat @ b) < tol  # eq. (11)
 
 # %%
 # Relative to another point: the matrix about the centre of mass G plus the
-# parallel-axis term m (|d|² 1 − d dᵀ) gives the matrix about O.
+# parallel-axis term m ((dᵀd) 1 − d dᵀ) gives the matrix about O.
 c = masses @ p / masses.sum()
 I_G = rd.inertia.inertia_matrix(masses, p, point=c)
 assert np.abs(rd.inertia.parallel_axis(masses.sum(), I_G, c) - Imat).max() < tol

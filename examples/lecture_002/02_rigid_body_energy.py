@@ -2,7 +2,7 @@
 The kinetic energy of a rigid body and of an arm
 ================================================
 
-This tutorial follows lecture notes 002 (``/work/shared/seeds/002_*.txt``), section
+This tutorial follows lecture notes 002 (``shared/seeds/002_4a311b203e2718b2.txt``), section
 "Kinetic energy of a rigid body" and its equation (19): with ``v = v_c + ω × r`` the
 first moment about the centre of mass vanishes and
 
@@ -24,7 +24,7 @@ eq. (19) has it right. Below, the body-by-body sum with the ½ equals robodyn's
 # One rigid body: the integral, by particles
 # ------------------------------------------
 # A rigid body sampled as many particles, moving with v = v_c + ω × r: the direct sum
-# ½ Σ m_k |v_k|² equals ½ m |v_c|² + ½ ωᵀ I_c ω with I_c the particles' inertia matrix
+# ½ Σ m_k v_kᵀ v_k equals ½ m v_cᵀ v_c + ½ ωᵀ I_c ω with I_c the particles' inertia matrix
 # about their centre of mass (``robodyn.inertia.inertia_matrix``).
 import matplotlib.pyplot as plt
 import numpy as np

@@ -2,7 +2,7 @@
 The Euler-Lagrange model of a two-link arm
 ==========================================
 
-This tutorial follows lecture notes 002 (``/work/shared/seeds/002_*.txt``), sections
+This tutorial follows lecture notes 002 (``shared/seeds/002_4a311b203e2718b2.txt``), sections
 "Euler-Lagrange Method (Energy-Based Approach)", "Potential energy of a rigid body",
 "Applying Euler-Lagrange Equations" and "Robot Dynamic Model": with ``L = T − U``,
 

@@ -2,7 +2,7 @@
 Ḃ − 2C is skew-symmetric
 ========================
 
-This tutorial follows lecture notes 002 (``/work/shared/seeds/002_*.txt``), section
+This tutorial follows lecture notes 002 (``shared/seeds/002_4a311b203e2718b2.txt``), section
 "Robot Dynamic Model", its last slide: with the model written
 ``M(q) q̈ + S(q, q̇) q̇ + g(q) = U``, ``(Ṁ − 2S)ᵀ = −(Ṁ − 2S)``. (Lecture 001 writes
 the inertia matrix ``B`` and the Coriolis matrix ``C``; robodyn follows 001.)
