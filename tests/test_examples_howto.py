@@ -23,6 +23,8 @@ EXPECTED = {
     "01_load_your_robot.py",
     "02_size_motors.py",
     "03_simulate_a_controller.py",
+    "04_identify_parameters.py",
+    "05_generate_code.py",
 }
 
 
