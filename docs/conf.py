@@ -45,7 +45,7 @@ import robodyn  # noqa: E402
 
 project = "robodyn"
 author = "robodyn developers"
-copyright = "robodyn developers"  # noqa: A001  (Sphinx's name)
+copyright = "robodyn developers"
 release = robodyn.__version__
 version = release
 
@@ -258,6 +258,15 @@ def _resolve_robodyn(app, env, node, contnode):
     obj = _lookup(target, source.group(1) if source else None) or _lookup(target, module)
     if obj is None:
         obj = _unique_short_name(app, target)
+    if obj is None and "." in target:
+        # a field or instance attribute without a docstring of its own
+        # (``LookupTable.memory_bytes``) that the class's Attributes name: link the class
+        owner, _, field = target.rpartition(".")
+        owner = _lookup(owner, source.group(1) if source else module)
+        named = field in getattr(owner, "__annotations__", {}) or re.search(
+            rf"\b{re.escape(field)}\b", getattr(owner, "__doc__", None) or ""
+        )
+        obj = owner if isinstance(owner, type) and named else None
     if obj is None:
         return None
     name = _documented(app).get(id(obj))

@@ -18,10 +18,15 @@ from __future__ import annotations
 import re
 
 SECTIONS = ("Args", "Arguments", "Parameters", "Attributes", "Raises", "Keyword Args")
-_HEADER = re.compile(r"^(\s*)(" + "|".join(SECTIONS) + r"):\s*$")
+_HEADER = re.compile(r"^(\s*)(" + "|".join(SECTIONS) + r")(\s*\(([^()]*)\))?:\s*$")
 _ANY_HEADER = re.compile(r"^\s*[A-Z][A-Za-z ]*:\s*$")
 _RAISES_ENTRY = re.compile(r"^[A-Za-z_][\w.]*(\s*,\s*[A-Za-z_][\w.]*)*\s*:(\s|$)")
-_ARG_ENTRY = re.compile(r"^(\*{0,2}[A-Za-z_]\w*)(\s*\(([^()]*(\([^()]*\))?[^()]*)\))?\s*:(\s|$)")
+_NAMES = r"\*{0,2}[A-Za-z_]\w*(?:\s*,\s*\*{0,2}[A-Za-z_]\w*)*"
+_ARG_ENTRY = re.compile(
+    r"^(" + _NAMES + r")(\s*\(([^()]*(\([^()]*\))?[^()]*)\))?([\w ,]{0,24}?)\s*:(\s|$)"
+)
+# |x| written for a magnitude is a reST substitution reference: escape the bars.
+_BARS = re.compile(r"(?<![\\|`])\|(?=[^\s|`])([^|`\n]*?[^\s|`\\])\|(?![|`])")
 _TYPE_TOKEN = re.compile(r"^[A-Za-z_][\w.]+(\[.*\])?$|^optional$")
 
 
@@ -39,19 +44,36 @@ def _entry(line: str, raises: bool) -> str | None:
     m = _ARG_ENTRY.match(line)
     if m is None:
         return None
-    name, paren, inside = m.group(1), m.group(2), m.group(3)
+    name, paren, inside, words = m.group(1), m.group(2), m.group(3), m.group(5).strip()
     rest = line[m.end() :].strip()
-    if paren is None or _is_type(inside):
+    # "a, b: ..." -> "a,b: ...": Sphinx reads ":param a, b:" as type "a," and name "b"
+    name = re.sub(r"\s*,\s*", ",", name)
+    line = name + line[len(m.group(1)) :]
+    if paren is None and not words:
         return line
-    return f"{name}: ({inside}) {rest}".rstrip()
+    if paren is not None and not words and _is_type(inside):
+        return line
+    shape = f"({inside}) " if paren is not None else ""
+    return f"{name}: {shape}{words + ' — ' if words else ''}{rest}".rstrip()
+
+
+def _sentence(text: str) -> str:
+    """``text`` as a sentence: capital first letter, final full stop."""
+    text = text.strip()
+    return text[:1].upper() + text[1:] + ("" if text.endswith(".") else ".")
 
 
 def normalise(lines: list[str]) -> list[str]:
     """The docstring ``lines`` with every Args/Attributes/Raises section normalised."""
     out, i = [], 0
     while i < len(lines):
-        out.append(lines[i])
         head = _HEADER.match(lines[i])
+        if head is not None and head.group(3):
+            # "Attributes (leading axes ...):" -> the remark, then a plain header
+            out += [f"{head.group(1)}{_sentence(head.group(4))}", ""]
+            out.append(f"{head.group(1)}{head.group(2)}:")
+        else:
+            out.append(lines[i])
         i += 1
         if head is None:
             continue
@@ -73,6 +95,18 @@ def normalise(lines: list[str]) -> list[str]:
     return out
 
 
+def escape_bars(line: str) -> str:
+    """``line`` with each ``|x|`` outside inline literals written ``\\|x\\|``."""
+    parts = line.split("``")
+    parts[::2] = [_BARS.sub(r"\\|\1\\|", p) for p in parts[::2]]
+    return "``".join(parts)
+
+
 def process_docstring(app, what, name, obj, options, lines):
-    """``autodoc-process-docstring`` (before napoleon): normalise ``lines`` in place."""
-    lines[:] = normalise(lines)
+    """``autodoc-process-docstring`` (before napoleon): normalise ``lines`` in place; a
+    constant's type's docstring (``dict``'s for ``PLANES``) is dropped."""
+    if what == "data" and lines and type(obj).__doc__:
+        own = " ".join(" ".join(lines).split())
+        if own == " ".join(type(obj).__doc__.split()):
+            lines[:] = []
+    lines[:] = [escape_bars(line) for line in normalise(lines)]
