@@ -123,9 +123,13 @@ for q in ik2.q:
 
 
 def joint_points(model, q):
-    """Base, elbow(s) and tool positions (k, 2) in the plane (m) for ``q`` (n,)."""
-    poses = rd.forward_kinematics(model, q)  # (n_bodies, 4, 4)
-    return np.vstack([[0.0, 0.0], poses[:, :2, 3]])
+    """Base, elbow(s) and tool positions (n + 1, 2) in the plane (m) for ``q`` (n,).
+
+    The DH link frames ``"link1"`` … sit at the distal end of each link (the bodies'
+    own frames, :func:`robodyn.forward_kinematics`, sit at their joints).
+    """
+    tips = [rd.frame_pose(model, q, f"link{i + 1}")[:2, 3] for i in range(model.n)]
+    return np.vstack([[0.0, 0.0], *tips])
 
 
 fig, axes = plt.subplots(1, 2, figsize=(9, 4.2))
@@ -143,5 +147,5 @@ for ax, model, sols, title, tgt in (
     ax.set_title(title)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.legend(loc="lower left", fontsize=8)
+    ax.legend(loc="best", fontsize=8)
 fig.tight_layout()

@@ -108,7 +108,7 @@ zero = np.zeros(6)
 Fp = np.array([10.0, -5.0, 20.0, 1.0, 2.0, 3.0])  # N, N·m exerted by the tool
 reac = rd.joint_reactions(puma, qp, zero, zero, f_ext={"tool": -Fp}, reference="spatial")
 tool = rd.frame_pose(puma, qp)[:3, 3]
-poses = rd.forward_kinematics(puma, qp)  # (6, 4, 4) link frames
+poses = rd.forward_kinematics(puma, qp)  # (6, 4, 4) body frames, where model.com is given
 centroids = np.einsum("bij,bj->bi", poses[:, :3, :3], puma.com) + poses[:, :3, 3]
 g_vec = puma.gravity
 f_next = np.vstack([reac[1:, :3], Fp[:3]])  # f_{i,i+1}; the last is F
