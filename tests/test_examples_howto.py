@@ -5,7 +5,7 @@ part N² I_m q̈ + F_v q̇ + F_s sgn(q̇), a payload's m g l, the drive's motor 
 docs/sizing.md, first-order convergence of a sampled controller, ...); this test runs
 them as a user would, each in a subprocess with matplotlib's Agg backend, in a
 temporary working directory, so a failed assertion or an exception fails the test.
-The folder's scripts take about 15 s together with the Numba cache warm.
+The folder's six scripts take about 30 s together with the Numba cache warm.
 """
 
 import ast
@@ -25,6 +25,7 @@ EXPECTED = {
     "03_simulate_a_controller.py",
     "04_identify_parameters.py",
     "05_generate_code.py",
+    "06_simulate_a_closed_chain.py",
 }
 
 
