@@ -66,6 +66,8 @@ WHAT = {
     "report", "positions",
     # sizing: the drive trains to check, the catalog to choose from, the cases to sweep
     "drives", "catalog", "cases",
+    # an elastic-joint robot's motor coordinates, and a motion's jerk and snap
+    "motor_q", "motor_qd", "qddd", "qdddd",
 }  # fmt: skip
 # Per-function "what" names beyond WHAT (qualified name -> names).
 EXTRA_WHAT = {
@@ -283,6 +285,27 @@ CALLS = {
         robodyn.operational_space(ARM, Q, np.ones(2), rows=(0, 1), **o).gravity
     ),
 }
+_EARM = robodyn.elastic_model(
+    ARM.replace(actuators=[robodyn.Actuator(gear_ratio=10.0, rotor_inertia=1e-4)] * 2),
+    stiffness=[800.0, 500.0],
+)
+_MOTOR_Q = Q + np.array([0.01, -0.02])
+CALLS.update(
+    {
+        "torque_rates": lambda **o: robodyn.torque_rates(ARM, Q, QD, QDD, -QD, QDD, **o).taudd,
+        "elastic_forward_dynamics": lambda **o: np.hstack(
+            robodyn.elastic_forward_dynamics(_EARM, Q, QD, _MOTOR_Q, QD, QDD, **o)
+        ),
+        "elastic_energy": lambda **o: (
+            robodyn.elastic_energy(_EARM, Q, QD, _MOTOR_Q, QD, **o).energy
+        ),
+        "elastic_equilibrium": lambda **o: robodyn.elastic_equilibrium(_EARM, Q, **o),
+        "elastic_inverse_dynamics": lambda **o: (
+            robodyn.elastic_inverse_dynamics(_EARM, Q, QD, QDD, -QD, QDD, **o).tau
+        ),
+        "resonance": lambda **o: robodyn.resonance(_EARM, Q, **o).omega,
+    }
+)
 # Options of the model builders, not of a call on a model: checked by their own tests.
 NOT_CALLED = {"from_dh", "load_urdf"}
 

@@ -1,5 +1,6 @@
 """Dynamics: inverse and direct dynamic models, B(q), C(q, q̇), G(q), energy, reactions,
-derivatives and linearisation, the operational-space (Cartesian) model, state-space forms."""
+derivatives and linearisation, the operational-space (Cartesian) model, state-space forms,
+the time derivatives of the inverse dynamics and the elastic-joint model."""
 
 import importlib
 
@@ -16,7 +17,7 @@ from .rnea import (
 )
 
 # Loaded on first use (name -> module): the derivatives' kernels (25-35 ms that
-# inverse_dynamics and the report never need) and the operational-space model.
+# inverse_dynamics and the report never need), the operational-space and elastic models.
 _LAZY = {
     "forward_dynamics_derivatives": "derivatives",
     "inverse_dynamics_derivatives": "derivatives",
@@ -25,6 +26,18 @@ _LAZY = {
     "operational_space": "operational",
     "state_derivative": "state_space",
     "to_state_space": "state_space",
+    "ElasticModel": "elastic",
+    "ElasticEnergy": "elastic",
+    "elastic_model": "elastic",
+    "elastic_forward_dynamics": "elastic",
+    "elastic_energy": "elastic",
+    "elastic_equilibrium": "elastic",
+    "ElasticModes": "elastic_modes",
+    "resonance": "elastic_modes",
+    "ElasticInverse": "elastic_inverse",
+    "elastic_inverse_dynamics": "elastic_inverse",
+    "TorqueRates": "torque_rates",
+    "torque_rates": "torque_rates",
 }
 
 
@@ -35,8 +48,18 @@ def __getattr__(name):
 
 
 __all__ = [
+    "ElasticEnergy",
+    "ElasticInverse",
+    "ElasticModel",
+    "ElasticModes",
     "OperationalSpace",
+    "TorqueRates",
     "coriolis_matrix",
+    "elastic_energy",
+    "elastic_equilibrium",
+    "elastic_forward_dynamics",
+    "elastic_inverse_dynamics",
+    "elastic_model",
     "forward_dynamics",
     "forward_dynamics_derivatives",
     "gravity_torque",
@@ -50,6 +73,8 @@ __all__ = [
     "nonlinear_effects",
     "operational_space",
     "potential_energy",
+    "resonance",
     "state_derivative",
     "to_state_space",
+    "torque_rates",
 ]

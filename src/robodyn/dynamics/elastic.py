@@ -169,7 +169,7 @@ def transmission_torque(emodel: ElasticModel, q, qd, motor_q, motor_qd) -> np.nd
 
 
 def elastic_forward_dynamics(
-    emodel: ElasticModel, q, qd, motor_q, motor_qd, tau, *, gravity=None, v_eps=None
+    model: ElasticModel, q, qd, motor_q, motor_qd, tau, *, gravity=None, v_eps=None
 ) -> tuple[np.ndarray, np.ndarray]:
     """The direct model of the elastic-joint robot: ``(q̈, θ̈)``, each ``(..., n)``.
 
@@ -178,7 +178,7 @@ def elastic_forward_dynamics(
     ``θ̈ = (τ − τ_J − F_v θ̇ − F_c(θ̇)) / J_m`` with ``τ_J = K (θ − q) + D (θ̇ − q̇)``.
 
     Args:
-        emodel: the :class:`ElasticModel`.
+        model: the :class:`ElasticModel`.
         q, qd: link positions and velocities (rad, m; /s), ``(n,)`` or ``(..., n)``.
         motor_q, motor_qd: motor positions and velocities on the joint side
             (θ = θ_m / N), same shape.
@@ -195,7 +195,7 @@ def elastic_forward_dynamics(
         ValueError: a bad argument (named), or a singular link inertia (a joint whose
             subtree moves no mass: the bodies alone carry no rotor inertia here).
     """
-    emodel = _check_emodel(emodel, "elastic_forward_dynamics")
+    emodel = _check_emodel(model, "elastic_forward_dynamics")
     m = emodel.rigid
     named = ((q, "q"), (qd, "qd"), (motor_q, "motor_q"), (motor_qd, "motor_qd"), (tau, "tau"))
     (qs, qds, ths, thds, taus), lead = _validate.states(m, *named)
@@ -225,7 +225,7 @@ class ElasticEnergy:
 
 
 def elastic_energy(
-    emodel: ElasticModel, q, qd, motor_q, motor_qd, *, gravity=None
+    model: ElasticModel, q, qd, motor_q, motor_qd, *, gravity=None
 ) -> ElasticEnergy:
     """Kinetic and potential energy of the elastic-joint robot (see :class:`ElasticEnergy`).
 
@@ -233,7 +233,7 @@ def elastic_energy(
     the Lagrange equations of this energy). States as in :func:`elastic_forward_dynamics`;
     ``gravity`` ``None``: the model's.
     """
-    emodel = _check_emodel(emodel, "elastic_energy")
+    emodel = _check_emodel(model, "elastic_energy")
     m = emodel.rigid
     named = ((q, "q"), (qd, "qd"), (motor_q, "motor_q"), (motor_qd, "motor_qd"))
     (qs, qds, ths, thds), lead = _validate.states(m, *named)
@@ -246,14 +246,14 @@ def elastic_energy(
     return ElasticEnergy(kinetic=kin, potential=pot, energy=np.asarray(kin + pot))
 
 
-def elastic_equilibrium(emodel: ElasticModel, q, *, gravity=None) -> np.ndarray:
+def elastic_equilibrium(model: ElasticModel, q, *, gravity=None) -> np.ndarray:
     """The motor positions θ ``(..., n)`` that hold the links at rest at ``q`` ``(..., n)``.
 
     ``θ = q + K⁻¹ (g(q) + K_s (q − q_rest))``: the transmission carries the link's
     gravity and spring torque (friction-free: with Coulomb friction any θ within its
     band also holds). ``gravity`` ``None``: the model's.
     """
-    emodel = _check_emodel(emodel, "elastic_equilibrium")
+    emodel = _check_emodel(model, "elastic_equilibrium")
     m = emodel.rigid
     qs, lead = _validate.state(m, q, "q")
     hold = gravity_torque(m, qs, gravity=gravity) + m.stiffness * (qs - m.rest)

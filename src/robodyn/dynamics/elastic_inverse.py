@@ -83,11 +83,11 @@ def _motor_torque(emodel, q, qd, qdd, defl, defl_d, defl_dd, tau_j) -> ElasticIn
     return ElasticInverse(tau, theta, theta_d, theta_dd, tau_j, defl)
 
 
-def elastic_inverse_dynamics(emodel, q, qd, qdd, qddd, qdddd, *, gravity=None) -> ElasticInverse:
+def elastic_inverse_dynamics(model, q, qd, qdd, qddd, qdddd, *, gravity=None) -> ElasticInverse:
     """The motor torque that makes the links follow (q, q̇, q̈, q⁽³⁾, q⁽⁴⁾) at this instant.
 
     Args:
-        emodel: an :class:`~robodyn.dynamics.elastic.ElasticModel` whose transmissions
+        model: an :class:`~robodyn.dynamics.elastic.ElasticModel` whose transmissions
             have no damping (with damping the deflection depends on the motion's past:
             use :func:`elastic_comparison` or ``robodyn.torque_report`` on a trajectory).
         q, qd, qdd, qddd, qdddd: the link motion and its derivatives up to the fourth,
@@ -101,7 +101,7 @@ def elastic_inverse_dynamics(emodel, q, qd, qdd, qddd, qdddd, *, gravity=None) -
     Raises ``ValueError`` for a model that is not elastic, one with damping, or states
     of the wrong shape (named as ``robodyn.inverse_dynamics`` names them).
     """
-    _check_emodel(emodel, "elastic_inverse_dynamics")
+    emodel = _check_emodel(model, "elastic_inverse_dynamics")
     if np.any(emodel.damping > 0):
         joints = [emodel.rigid.joint_names[j] for j in np.flatnonzero(emodel.damping > 0)]
         raise ValueError(

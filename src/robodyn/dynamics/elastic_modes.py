@@ -77,11 +77,11 @@ def _matrices(emodel: ElasticModel, qs: np.ndarray, gravity) -> tuple[np.ndarray
     return mm, ss
 
 
-def resonance(emodel: ElasticModel, q, *, gravity=None) -> ElasticModes:
+def resonance(model: ElasticModel, q, *, gravity=None) -> ElasticModes:
     """The linearised free motion of the elastic-joint robot at rest at ``q``.
 
     Args:
-        emodel: the :class:`~robodyn.dynamics.elastic.ElasticModel`.
+        model: the :class:`~robodyn.dynamics.elastic.ElasticModel`.
         q: link positions (n,) or (..., n) (rad, m); the motors sit at
             :func:`~robodyn.dynamics.elastic.elastic_equilibrium` (the linearisation
             does not depend on θ: the transmission is linear).
@@ -96,7 +96,7 @@ def resonance(emodel: ElasticModel, q, *, gravity=None) -> ElasticModes:
         ValueError: a bad argument (named), or a state whose link inertia B(q) is
             singular (a joint whose subtree moves no mass).
     """
-    emodel = _check_emodel(emodel, "resonance")
+    emodel = _check_emodel(model, "resonance")
     qs, lead = _validate.state(emodel.rigid, q, "q")
     n = emodel.n
     mm, ss = _matrices(emodel, qs, gravity)

@@ -85,11 +85,11 @@ class ElasticComparison:
         return "\n".join(lines)
 
 
-def elastic_comparison(emodel, trajectory: Trajectory, *, payload=None) -> ElasticComparison:
+def elastic_comparison(model, trajectory: Trajectory, *, payload=None) -> ElasticComparison:
     """The rigid against the elastic-joint model's motor torques along ``trajectory``.
 
     Args:
-        emodel: an :class:`~robodyn.dynamics.elastic.ElasticModel`; its ``rigid`` model is
+        model: an :class:`~robodyn.dynamics.elastic.ElasticModel`; its ``rigid`` model is
             the stiff-structure one compared against.
         trajectory: the desired link motion (N, n), carrying its jerk and snap
             (``qddd``, ``qdddd``: the sinusoid, polynomial, minimum-jerk and Cartesian
@@ -101,7 +101,7 @@ def elastic_comparison(emodel, trajectory: Trajectory, *, payload=None) -> Elast
     Raises ``ValueError`` for a model that is not elastic, a trajectory without jerk and
     snap, one that does not fit the model or leaves its joint limits.
     """
-    emodel = loaded(_check_emodel(emodel, "elastic_comparison"), payload)
+    emodel = loaded(_check_emodel(model, "elastic_comparison"), payload)
     rigid = torque_report(emodel.rigid, trajectory)  # checks shapes and limits
     el = trajectory_inverse(emodel, trajectory)
     modes = resonance(emodel, trajectory.q)
