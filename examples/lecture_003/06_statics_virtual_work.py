@@ -132,4 +132,6 @@ tau_static = rd.static_torques(puma, qp, Fp, actuators=False)
 print("axis moments (N·m):", tau_axis)
 print("Jᵀ F + G    (N·m):", tau_static)
 assert np.allclose(tau_axis, tau_static, atol=1e-10)
-print("weight carried by joint 1 (N):", reac[0, :3], " total weight:", puma.mass.sum() * g_vec)
+# joint 1 carries the whole robot's weight plus the tool's force: f_01 = F − Σ m_i g
+print("force through joint 1 (N):", reac[0, :3], " F − Σ m g:", Fp[:3] - puma.mass.sum() * g_vec)
+assert np.allclose(reac[0, :3], Fp[:3] - puma.mass.sum() * g_vec, atol=1e-10)
