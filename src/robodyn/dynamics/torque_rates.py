@@ -10,7 +10,8 @@ follows Leibniz's rule ``(xy)⁽²⁾ = x⁽²⁾y + 2x⁽¹⁾y⁽¹⁾ + xy⁽
 bilinear in those scalars apart from cos q and sin q, whose derivatives come from
 q̇, q̈ by the chain rule, so the result is exact (to rounding): no finite differences.
 The inputs at an instant are q, q̇, q̈, q⁽³⁾, q⁽⁴⁾: q carries (q, q̇, q̈), q̇ carries
-(q̇, q̈, q⁽³⁾), q̈ carries (q̈, q⁽³⁾, q⁽⁴⁾). Cost: about four RNEAs.
+(q̇, q̈, q⁽³⁾), q̈ carries (q̈, q⁽³⁾, q⁽⁴⁾). Cost: about six RNEAs (Panda, one thread:
+3.7 µs a sample in a batch against 0.58 µs for ``inverse_dynamics``).
 
 Arrays with a Taylor axis put it first: a vector is ``x[k, c]`` (order k, component
 c), a rotation ``r[k, a, b]``. Spatial vectors are ``[linear; angular]`` in each
@@ -50,51 +51,83 @@ class TorqueRates:
     taudd: np.ndarray
 
 
+# Leibniz's rule to order 2, written out: (xy)⁽⁰⁾ = x₀y₀, (xy)⁽¹⁾ = x₁y₀ + x₀y₁,
+# (xy)⁽²⁾ = x₂y₀ + 2x₁y₁ + x₀y₂ (index = order). The helpers read all their inputs
+# into locals before writing: an output may then alias nothing and the compiler
+# need not reload inputs after each store.
 @njit(cache=True, inline="always")
-def _weight(k, i):
-    """Leibniz weight of x⁽ⁱ⁾ y⁽ᵏ⁻ⁱ⁾ in (xy)⁽ᵏ⁾, k <= 2: the binomial C(k, i)."""
-    return 2.0 if k == 2 and i == 1 else 1.0
+def _cross(a0, a1, a2, b0, b1, b2):
+    """The 3-vector a × b."""
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cross_acc(x, y, out):
     """out⁽ᵏ⁾ += (x × y)⁽ᵏ⁾, k = 0, 1, 2; x, y, out (3, 3) [order, component]."""
-    for k in range(3):  # out must not alias x or y
-        for i in range(k + 1):
-            c = _weight(k, i)
-            x0, x1, x2 = x[i, 0], x[i, 1], x[i, 2]
-            y0, y1, y2 = y[k - i, 0], y[k - i, 1], y[k - i, 2]
-            out[k, 0] += c * (x1 * y2 - x2 * y1)
-            out[k, 1] += c * (x2 * y0 - x0 * y2)
-            out[k, 2] += c * (x0 * y1 - x1 * y0)
+    x00, x01, x02 = x[0, 0], x[0, 1], x[0, 2]
+    x10, x11, x12 = x[1, 0], x[1, 1], x[1, 2]
+    x20, x21, x22 = x[2, 0], x[2, 1], x[2, 2]
+    y00, y01, y02 = y[0, 0], y[0, 1], y[0, 2]
+    y10, y11, y12 = y[1, 0], y[1, 1], y[1, 2]
+    y20, y21, y22 = y[2, 0], y[2, 1], y[2, 2]
+    a0, a1, a2 = _cross(x00, x01, x02, y00, y01, y02)
+    b0, b1, b2 = _cross(x10, x11, x12, y00, y01, y02)
+    c0, c1, c2 = _cross(x00, x01, x02, y10, y11, y12)
+    d0, d1, d2 = _cross(x20, x21, x22, y00, y01, y02)
+    e0, e1, e2 = _cross(x10, x11, x12, y10, y11, y12)
+    f0, f1, f2 = _cross(x00, x01, x02, y20, y21, y22)
+    out[0, 0] += a0
+    out[0, 1] += a1
+    out[0, 2] += a2
+    out[1, 0] += b0 + c0
+    out[1, 1] += b1 + c1
+    out[1, 2] += b2 + c2
+    out[2, 0] += d0 + 2.0 * e0 + f0
+    out[2, 1] += d1 + 2.0 * e1 + f1
+    out[2, 2] += d2 + 2.0 * e2 + f2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rot_acc(r, x, out, transpose):
-    """out⁽ᵏ⁾ += (R x)⁽ᵏ⁾ (or (Rᵀ x)⁽ᵏ⁾); r (3, 3, 3), x, out (3, 3) [order, ...]."""
-    for k in range(3):
-        for i in range(k + 1):
-            c = _weight(k, i)
-            ri = r[i]
-            xk = x[k - i]
-            for a in range(3):
-                if transpose:
-                    s = ri[0, a] * xk[0] + ri[1, a] * xk[1] + ri[2, a] * xk[2]
-                else:
-                    s = ri[a, 0] * xk[0] + ri[a, 1] * xk[1] + ri[a, 2] * xk[2]
-                out[k, a] += c * s
+    """out⁽ᵏ⁾ += (R x)⁽ᵏ⁾ (or (Rᵀ x)⁽ᵏ⁾); r (3, 3, 3) [order, row, col], x, out (3, 3)."""
+    x00, x01, x02 = x[0, 0], x[0, 1], x[0, 2]
+    x10, x11, x12 = x[1, 0], x[1, 1], x[1, 2]
+    x20, x21, x22 = x[2, 0], x[2, 1], x[2, 2]
+    for a in range(3):  # output component a
+        if transpose:
+            r00, r01, r02 = r[0, 0, a], r[0, 1, a], r[0, 2, a]
+            r10, r11, r12 = r[1, 0, a], r[1, 1, a], r[1, 2, a]
+            r20, r21, r22 = r[2, 0, a], r[2, 1, a], r[2, 2, a]
+        else:
+            r00, r01, r02 = r[0, a, 0], r[0, a, 1], r[0, a, 2]
+            r10, r11, r12 = r[1, a, 0], r[1, a, 1], r[1, a, 2]
+            r20, r21, r22 = r[2, a, 0], r[2, a, 1], r[2, a, 2]
+        o0 = r00 * x00 + r01 * x01 + r02 * x02
+        o1 = r10 * x00 + r11 * x01 + r12 * x02 + r00 * x10 + r01 * x11 + r02 * x12
+        o2 = r20 * x00 + r21 * x01 + r22 * x02 + r00 * x20 + r01 * x21 + r02 * x22
+        o2 += 2.0 * (r10 * x10 + r11 * x11 + r12 * x12)
+        out[0, a] += o0
+        out[1, a] += o1
+        out[2, a] += o2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _axis_cross_acc(pk, j, w, s, out):
     """out⁽ᵏ⁾ += ((w × u) s)⁽ᵏ⁾ for joint j's constant axis u; w (3, 3), s (3,) a scalar."""
-    ux, uy, uz = pk[j, AXIS], pk[j, AXIS + 1], pk[j, AXIS + 2]
-    for k in range(3):
-        for i in range(k + 1):
-            c = _weight(k, i) * s[k - i]
-            out[k, 0] += c * (w[i, 1] * uz - w[i, 2] * uy)
-            out[k, 1] += c * (w[i, 2] * ux - w[i, 0] * uz)
-            out[k, 2] += c * (w[i, 0] * uy - w[i, 1] * ux)
+    u0, u1, u2 = pk[j, AXIS], pk[j, AXIS + 1], pk[j, AXIS + 2]
+    a0, a1, a2 = _cross(w[0, 0], w[0, 1], w[0, 2], u0, u1, u2)
+    b0, b1, b2 = _cross(w[1, 0], w[1, 1], w[1, 2], u0, u1, u2)
+    c0, c1, c2 = _cross(w[2, 0], w[2, 1], w[2, 2], u0, u1, u2)
+    t0, t1, t2 = s[0], s[1], s[2]
+    out[0, 0] += a0 * t0
+    out[0, 1] += a1 * t0
+    out[0, 2] += a2 * t0
+    out[1, 0] += b0 * t0 + a0 * t1
+    out[1, 1] += b1 * t0 + a1 * t1
+    out[1, 2] += b2 * t0 + a2 * t1
+    out[2, 0] += c0 * t0 + 2.0 * b0 * t1 + a0 * t2
+    out[2, 1] += c1 * t0 + 2.0 * b1 * t1 + a1 * t2
+    out[2, 2] += c2 * t0 + 2.0 * b2 * t1 + a2 * t2
 
 
 @njit(cache=True)
@@ -106,29 +139,31 @@ def _joint_taylor(pk, j, qj, r, p):
     p = p_p + R_p u q.
     """
     ux, uy, uz = pk[j, AXIS], pk[j, AXIS + 1], pk[j, AXIS + 2]
-    r[:] = 0.0
-    p[:] = 0.0
     if pk[j, KIND] == 0.0:
+        # R⁽ᵏ⁾ = c⁽ᵏ⁾ R_p (I − u uᵀ) + s⁽ᵏ⁾ R_p [u]× (+ R_p u uᵀ at k = 0).
         c0, s0 = np.cos(qj[0]), np.sin(qj[0])
-        cs = (c0, -s0 * qj[1], -c0 * qj[1] * qj[1] - s0 * qj[2])
-        ss = (s0, c0 * qj[1], -s0 * qj[1] * qj[1] + c0 * qj[2])
-        u = (ux, uy, uz)
-        skew = ((0.0, -uz, uy), (uz, 0.0, -ux), (-uy, ux, 0.0))
-        for k in range(3):
-            ck, sk = cs[k], ss[k]
-            for a in range(3):
-                for b in range(3):
-                    # (1 − c)⁽ᵏ⁾ is 1 − c at k = 0 and −c⁽ᵏ⁾ after.
-                    m = sk * skew[a][b] - ck * u[a] * u[b]
-                    if a == b:
-                        m += ck
-                    if k == 0:
-                        m += u[a] * u[b]
-                    for e in range(3):
-                        r[k, e, b] += pk[j, ROT + 3 * e + a] * m
-        for a in range(3):
-            p[0, a] = pk[j, POS + a]
+        c1, s1 = -s0 * qj[1], c0 * qj[1]
+        c2, s2 = -c0 * qj[1] * qj[1] - s0 * qj[2], -s0 * qj[1] * qj[1] + c0 * qj[2]
+        for e in range(3):
+            p0, p1, p2 = pk[j, ROT + 3 * e], pk[j, ROT + 3 * e + 1], pk[j, ROT + 3 * e + 2]
+            pu = p0 * ux + p1 * uy + p2 * uz
+            c0e, c1e, c2e = pu * ux, pu * uy, pu * uz  # row e of R_p u uᵀ
+            a0, a1, a2 = p0 - c0e, p1 - c1e, p2 - c2e  # of R_p (I − u uᵀ)
+            k0, k1, k2 = p1 * uz - p2 * uy, p2 * ux - p0 * uz, p0 * uy - p1 * ux  # R_p [u]×
+            r[0, e, 0] = c0 * a0 + s0 * k0 + c0e
+            r[0, e, 1] = c0 * a1 + s0 * k1 + c1e
+            r[0, e, 2] = c0 * a2 + s0 * k2 + c2e
+            r[1, e, 0] = c1 * a0 + s1 * k0
+            r[1, e, 1] = c1 * a1 + s1 * k1
+            r[1, e, 2] = c1 * a2 + s1 * k2
+            r[2, e, 0] = c2 * a0 + s2 * k0
+            r[2, e, 1] = c2 * a1 + s2 * k1
+            r[2, e, 2] = c2 * a2 + s2 * k2
+            p[0, e] = pk[j, POS + e]
+            p[1, e] = 0.0
+            p[2, e] = 0.0
     else:
+        r[1:] = 0.0
         for a in range(3):
             for b in range(3):
                 r[0, a, b] = pk[j, ROT + 3 * a + b]
@@ -140,58 +175,72 @@ def _joint_taylor(pk, j, qj, r, p):
             p[0, a] += pk[j, POS + a]
 
 
+# Planes of the motion workspace ``mo`` (6, n, 3, 3) [quantity, body, order, component]:
+# each body's velocity (linear, angular), acceleration (linear, angular) and wrench
+# (force, moment), in its own frame; every mo[X, j] is a C-contiguous (3, 3).
+VL, VW, AL, AW, FL, FM = 0, 1, 2, 3, 4, 5
+
+
 @njit(cache=True)
-def _forward(pk, qt, dqt, ddqt, g, r, p, v, a, lv, la):
-    """Taylor-mode forward recursion (rnea.body_motion): r (n, 3, 3, 3), p (n, 3, 3),
-    v, a (n, 3, 6) [body, order, component]; qt, dqt, ddqt (n, 3) the joints' Taylor
-    triples of q, q̇, q̈; lv, la (3, 3) scratch."""
+def _forward(pk, qt, dqt, ddqt, g, r, p, mo, lv, la):
+    """Taylor-mode forward recursion (``rnea.body_motion``) into mo's VL..AW planes and
+    r (n, 3, 3, 3), p (n, 3, 3); qt, dqt, ddqt (n, 3): the joints' Taylor triples of
+    q, q̇, q̈; lv, la (3, 3) scratch."""
     n = qt.shape[0]
     for j in range(n):
         _joint_taylor(pk, j, qt[j], r[j], p[j])
         i = int(pk[j, PARENT])
-        lv[:] = 0.0
-        la[:] = 0.0
-        v[j] = 0.0
-        a[j] = 0.0
+        v, w, a, b = mo[VL, j], mo[VW, j], mo[AL, j], mo[AW, j]
+        v[:] = 0.0
+        w[:] = 0.0
+        a[:] = 0.0
+        b[:] = 0.0
         if i < 0:
+            lv[:] = 0.0
+            la[:] = 0.0
             for c in range(3):
                 la[0, c] = -g[c]  # gravity as a constant base acceleration
-        else:
-            lv[:] = v[i, :, :3]
-            la[:] = a[i, :, :3]
-            _cross_acc(v[i, :, 3:], p[j], lv)
-            _cross_acc(a[i, :, 3:], p[j], la)
-            _rot_acc(r[j], v[i, :, 3:], v[j, :, 3:], True)
-            _rot_acc(r[j], a[i, :, 3:], a[j, :, 3:], True)
-        _rot_acc(r[j], lv, v[j, :, :3], True)
-        _rot_acc(r[j], la, a[j, :, :3], True)
-        u = pk[j, AXIS : AXIS + 3]
+        else:  # the parent's motion at this body's origin, then in this body's axes
+            lv[:] = mo[VL, i]
+            la[:] = mo[AL, i]
+            _cross_acc(mo[VW, i], p[j], lv)
+            _cross_acc(mo[AW, i], p[j], la)
+            _rot_acc(r[j], mo[VW, i], w, True)
+            _rot_acc(r[j], mo[AW, i], b, True)
+        _rot_acc(r[j], lv, v, True)
+        _rot_acc(r[j], la, a, True)
         if pk[j, KIND] == 0.0:  # S = [0; u]: ω += u q̇, α += u q̈ + (ω × u) q̇, a += (v × u) q̇
-            for k in range(3):
-                for c in range(3):
-                    v[j, k, 3 + c] += u[c] * dqt[j, k]
-                    a[j, k, 3 + c] += u[c] * ddqt[j, k]
-            _axis_cross_acc(pk, j, v[j, :, 3:], dqt[j], a[j, :, 3:])
-            _axis_cross_acc(pk, j, v[j, :, :3], dqt[j], a[j, :, :3])
+            _add_axis(pk, j, dqt[j], w)
+            _add_axis(pk, j, ddqt[j], b)
+            _axis_cross_acc(pk, j, w, dqt[j], b)
+            _axis_cross_acc(pk, j, v, dqt[j], a)
         else:  # S = [u; 0]: v += u q̇, a += u q̈ + (ω × u) q̇
-            for k in range(3):
-                for c in range(3):
-                    v[j, k, c] += u[c] * dqt[j, k]
-                    a[j, k, c] += u[c] * ddqt[j, k]
-            _axis_cross_acc(pk, j, v[j, :, 3:], dqt[j], a[j, :, :3])
+            _add_axis(pk, j, dqt[j], v)
+            _add_axis(pk, j, ddqt[j], a)
+            _axis_cross_acc(pk, j, w, dqt[j], a)
+
+
+@njit(cache=True, inline="always")
+def _add_axis(pk, j, s, out):
+    """out⁽ᵏ⁾ += u s⁽ᵏ⁾ for joint j's axis u and a Taylor scalar s (3,)."""
+    for k in range(3):
+        out[k, 0] += pk[j, AXIS] * s[k]
+        out[k, 1] += pk[j, AXIS + 1] * s[k]
+        out[k, 2] += pk[j, AXIS + 2] * s[k]
 
 
 @njit(cache=True)
-def _momentum(pk, j, x, lin, ang):
-    """Body j's inertia times the Taylor motion x (3, 6): lin = m (x_lin + x_ang × c),
-    ang = I_c x_ang + c × lin (about the body origin), each (3, 3); I is constant."""
+def _momentum(pk, j, lin_in, ang_in, lin, ang):
+    """Body j's inertia times the Taylor motion (lin_in; ang_in) (3, 3) each:
+    lin = m (x_lin + x_ang × c), ang = I_c x_ang + c × lin (about the body origin);
+    the inertia is constant, so each order is mapped on its own."""
     m = pk[j, MASS]
     c0, c1, c2 = pk[j, COM], pk[j, COM + 1], pk[j, COM + 2]
     for k in range(3):
-        w0, w1, w2 = x[k, 3], x[k, 4], x[k, 5]
-        h0 = m * (x[k, 0] + w1 * c2 - w2 * c1)
-        h1 = m * (x[k, 1] + w2 * c0 - w0 * c2)
-        h2 = m * (x[k, 2] + w0 * c1 - w1 * c0)
+        w0, w1, w2 = ang_in[k, 0], ang_in[k, 1], ang_in[k, 2]
+        h0 = m * (lin_in[k, 0] + w1 * c2 - w2 * c1)
+        h1 = m * (lin_in[k, 1] + w2 * c0 - w0 * c2)
+        h2 = m * (lin_in[k, 2] + w0 * c1 - w1 * c0)
         lin[k, 0], lin[k, 1], lin[k, 2] = h0, h1, h2
         for e in range(3):
             b = INERTIA + 3 * e
@@ -202,18 +251,17 @@ def _momentum(pk, j, x, lin, ang):
 
 
 @njit(cache=True)
-def _wrenches(pk, v, a, f, h, lm, e, nm):
-    """Body wrenches f = I a + v ×* (I v) with their derivatives into f (n, 3, 6);
-    h, lm, e, nm (3, 3) scratch."""
-    n = v.shape[0]
+def _wrenches(pk, mo, h, lm):
+    """Body wrenches f = I a + v ×* (I v) with their derivatives into mo's FL, FM
+    planes; h, lm (3, 3) scratch (the momentum)."""
+    n = mo.shape[1]
     for j in range(n):
-        _momentum(pk, j, v[j], h, lm)
-        _momentum(pk, j, a[j], e, nm)
-        f[j, :, :3] = e
-        f[j, :, 3:] = nm
-        _cross_acc(v[j, :, 3:], h, f[j, :, :3])  # ω × h
-        _cross_acc(v[j, :, 3:], lm, f[j, :, 3:])  # ω × L
-        _cross_acc(v[j, :, :3], h, f[j, :, 3:])  # v × h
+        v, w, f, m = mo[VL, j], mo[VW, j], mo[FL, j], mo[FM, j]
+        _momentum(pk, j, v, w, h, lm)
+        _momentum(pk, j, mo[AL, j], mo[AW, j], f, m)
+        _cross_acc(w, h, f)  # ω × h
+        _cross_acc(w, lm, m)  # ω × L
+        _cross_acc(v, h, m)  # v × h
 
 
 @njit(cache=True)
@@ -224,28 +272,31 @@ def torque_rates_sample(pk, q, qd, qdd, q3, q4, g, out, ws):
     ws: the scratch of :func:`_workspace`.
     """
     n = q.shape[0]
-    taylor, r, p, v, a, f, small = ws
+    taylor, r, p, mo, small = ws
     qt, dqt, ddqt = taylor[0], taylor[1], taylor[2]
     for j in range(n):
         qt[j, 0], qt[j, 1], qt[j, 2] = q[j], qd[j], qdd[j]
         dqt[j, 0], dqt[j, 1], dqt[j, 2] = qd[j], qdd[j], q3[j]
         ddqt[j, 0], ddqt[j, 1], ddqt[j, 2] = qdd[j], q3[j], q4[j]
-    _forward(pk, qt, dqt, ddqt, g, r, p, v, a, small[0], small[1])
-    _wrenches(pk, v, a, f, small[0], small[1], small[2], small[3])
-    rf = small[4]
+    _forward(pk, qt, dqt, ddqt, g, r, p, mo, small[0], small[1])
+    _wrenches(pk, mo, small[0], small[1])
+    rf = small[2]
     for j in range(n - 1, -1, -1):
-        lo = 3 if pk[j, KIND] == 0.0 else 0  # a revolute joint takes the moment
+        f = mo[FM, j] if pk[j, KIND] == 0.0 else mo[FL, j]  # revolute: the moment
         for k in range(3):
-            fk = f[j, k]
-            out[k, j] = pk[j, AXIS] * fk[lo] + pk[j, AXIS + 1] * fk[lo + 1]
-            out[k, j] += pk[j, AXIS + 2] * fk[lo + 2]
+            out[k, j] = pk[j, AXIS] * f[k, 0] + pk[j, AXIS + 1] * f[k, 1]
+            out[k, j] += pk[j, AXIS + 2] * f[k, 2]
         i = int(pk[j, PARENT])
         if i >= 0:  # f_parent += [R f; R m + p × R f]
             rf[:] = 0.0
-            _rot_acc(r[j], f[j, :, :3], rf, False)
-            f[i, :, :3] += rf
-            _rot_acc(r[j], f[j, :, 3:], f[i, :, 3:], False)
-            _cross_acc(p[j], rf, f[i, :, 3:])
+            _rot_acc(r[j], mo[FL, j], rf, False)
+            fl = mo[FL, i]
+            for k in range(3):
+                fl[k, 0] += rf[k, 0]
+                fl[k, 1] += rf[k, 1]
+                fl[k, 2] += rf[k, 2]
+            _rot_acc(r[j], mo[FM, j], mo[FM, i], False)
+            _cross_acc(p[j], rf, mo[FM, i])
 
 
 @njit(cache=True)
@@ -255,10 +306,8 @@ def _workspace(n):
         np.empty((3, n, 3)),
         np.empty((n, 3, 3, 3)),
         np.empty((n, 3, 3)),
-        np.empty((n, 3, 6)),
-        np.empty((n, 3, 6)),
-        np.empty((n, 3, 6)),
-        np.empty((5, 3, 3)),
+        np.empty((6, n, 3, 3)),
+        np.empty((3, 3, 3)),
     )
 
 
