@@ -437,6 +437,20 @@ def forward_dynamics(
     A closed chain takes its actuator torques ``tau`` ``(..., n_a)`` and returns the
     full accelerations ``(..., n)`` of a consistent state
     (:func:`robodyn.closed.forward_dynamics`, reduced form, no stabilisation).
+
+    Examples:
+        The gravity torque holds the arm still, and the direct model inverts the inverse one:
+
+        >>> import numpy as np, robodyn
+        >>> from robodyn import models
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> q, qd = np.array([0.3, 0.6]), np.array([0.5, -1.0])
+        >>> held = robodyn.gravity_torque(arm, q)
+        >>> print(robodyn.forward_dynamics(arm, q, [0.0, 0.0], held).round(9) + 0.0)
+        [0. 0.]
+        >>> tau = robodyn.inverse_dynamics(arm, q, qd, [1.0, 2.0])
+        >>> print(robodyn.forward_dynamics(arm, q, qd, tau).round(9))
+        [1. 2.]
     """
     if type(model) is not Model:
         from ..closed import dynamics as closed

@@ -232,6 +232,17 @@ def mass_matrix(model, q, *, actuators: bool = True) -> np.ndarray:
 
     A closed chain gives its mass matrix in the actuated coordinates, Wᵀ B W
     ``(..., n_a, n_a)`` (:func:`robodyn.closed.mass_matrix`).
+
+    Examples:
+        Lecture 003's H at q = 0 (uniform rods, I = m l²/12): H11 = I1 + m1 lc1² + I2 +
+        m2 (l1² + lc2² + 2 l1 lc2) = 8/3, H12 = I2 + m2 (lc2² + l1 lc2) = 5/6, H22 = 1/3:
+
+        >>> import robodyn
+        >>> from robodyn import models
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> print(robodyn.mass_matrix(arm, [0.0, 0.0]).round(4))
+        [[2.6667 0.8333]
+         [0.8333 0.3333]]
     """
     if type(model) is not Model:
         from ..closed import dynamics as closed

@@ -270,6 +270,18 @@ def inverse_dynamics(
 
     A closed chain (:class:`robodyn.closed.ClosedChain`) takes full consistent states
     and returns its actuator torques ``(..., n_a)`` (:func:`robodyn.closed.inverse_dynamics`).
+
+    Examples:
+        At rest the torque is the gravity torque, G1 = (m1 lc1 + m2 l1 + m2 lc2) g and
+        G2 = m2 lc2 g at q = 0 (lecture 003's 2-link arm, g = 9.81 m/s²):
+
+        >>> import robodyn
+        >>> from robodyn import models
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> print(robodyn.inverse_dynamics(arm, [0, 0], [0, 0], [0, 0]).round(6))
+        [19.62   4.905]
+        >>> robodyn.inverse_dynamics(arm, [[0, 0]] * 5, [[0, 0]] * 5, [[0, 0]] * 5).shape
+        (5, 2)
     """
     if type(model) is not Model:
         from ..closed import dynamics as closed
@@ -348,6 +360,13 @@ def gravity_torque(model, q, *, gravity=None) -> np.ndarray:
     still is ``G(q) + K (q − q_rest)`` (:func:`inverse_dynamics` at q̇ = q̈ = 0).
     Friction, rotor inertia and springs do not depend on gravity, so there is no
     ``actuators=`` option.
+
+    Examples:
+        >>> import robodyn
+        >>> from robodyn import models
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> print(robodyn.gravity_torque(arm, [0.0, 0.0]).round(6))  # G1, G2 of lecture 003
+        [19.62   4.905]
     """
     if type(model) is not Model:
         from ..closed import dynamics as closed

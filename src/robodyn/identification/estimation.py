@@ -217,6 +217,21 @@ def identify(
 
     Emits an :class:`IdentificationWarning` when the data do not excite every base
     parameter (condition number above 10⁶) or when B(q) is not positive definite.
+
+    Examples:
+        Exact torques along a Fourier excitation give back the base parameters, e.g.
+        MX1 + l1 m2 = m1 lc1 + l1 m2 = 1.5 kg·m (lecture 004's regrouping):
+
+        >>> import numpy as np, robodyn
+        >>> from robodyn import identification, models
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> motion = identification.fourier_trajectory(
+        ...     a=[[0.5, 0.2], [0.4, -0.3]], b=[[0.3, 0.1], [-0.2, 0.2]], offset=[0.0, 0.5],
+        ...     frequency=0.2, duration=5.0, rate=100)
+        >>> tau = robodyn.inverse_dynamics(arm, motion.q, motion.qd, motion.qdd)
+        >>> found = identification.identify(arm, motion.q, motion.qd, motion.qdd, tau)
+        >>> found.base.names[0], round(float(found.values[0]), 6)
+        ('MX1', 1.5)
     """
     (qs, qds, qdds, ts), lead = _validate.states(
         model, (q, "q"), (qd, "qd"), (qdd, "qdd"), (tau, "tau")

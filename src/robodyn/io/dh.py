@@ -172,6 +172,14 @@ def from_dh(
     link frame i), and ``"tool"``. Joints are named ``joint_name`` (default
     ``joint1..jointn``). With the modified convention a row's ``parent`` (a row index,
     or ``None`` for the base) describes a tree, Khalil-Kleinfinger style.
+
+    Examples:
+        Two unit links (standard DH, a = 1 m): at q = (0, π/2) the tool is at (1, 1, 0):
+
+        >>> import numpy as np, robodyn
+        >>> arm = robodyn.from_dh([robodyn.DHLink(a=1.0), robodyn.DHLink(a=1.0)])
+        >>> print(robodyn.frame_pose(arm, [0.0, np.pi / 2])[:3, 3].round(6))
+        [1. 1. 0.]
     """
     if convention not in ("standard", "modified"):
         raise ModelError(f"convention must be 'standard' or 'modified', got {convention!r}")

@@ -130,6 +130,16 @@ def forward_kinematics(model, q) -> np.ndarray:
     Returns:
         ``(..., n, 4, 4)`` homogeneous transforms, body ``i``'s frame (= joint ``i``'s
         frame) in base coordinates.
+
+    Examples:
+        >>> import numpy as np, robodyn
+        >>> from robodyn import models
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> poses = robodyn.forward_kinematics(arm, [0.0, np.pi / 2])
+        >>> poses.shape                                  # one 4x4 pose per body
+        (2, 4, 4)
+        >>> print(poses[1][:3, 3].round(6))              # body 2's origin, at the elbow
+        [1. 0. 0.]
     """
     if type(model) is Model and is_vector(q) and not JIT_DISABLED:
         out = np.empty((model.n, 4, 4))
@@ -146,7 +156,20 @@ def forward_kinematics(model, q) -> np.ndarray:
 
 def frame_pose(model, q, frame="tool") -> np.ndarray:
     """Pose ``(..., 4, 4)`` of a named frame (name or index; default ``"tool"``) in the
-    base frame. A closed chain's full state gives its tree's frame poses."""
+    base frame. A closed chain's full state gives its tree's frame poses.
+
+    Examples:
+        Lecture 003's planar FK, x = l1 cos θ1 + l2 cos(θ1 + θ2), y = l1 sin θ1 + l2 sin(θ1 + θ2):
+
+        >>> import numpy as np, robodyn
+        >>> from robodyn import models
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> print(robodyn.frame_pose(arm, [0.0, np.pi / 2]).round(6))
+        [[ 0. -1.  0.  1.]
+         [ 1.  0.  0.  1.]
+         [ 0.  0.  1.  0.]
+         [ 0.  0.  0.  1.]]
+    """
     # The fast path (robodyn._fastpath): a plain float64 vector and a frame by name or
     # int. Anything it does not take goes the validating way.
     if (

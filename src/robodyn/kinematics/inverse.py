@@ -242,6 +242,17 @@ def inverse_kinematics(
         ``reason`` of shape ``(...)``, the leading shape of the targets (and ``q0``).
         A failed solve is not an error: ``success`` is False, ``q`` the best point
         found and ``reason`` says why.
+
+    Examples:
+        >>> import numpy as np, robodyn
+        >>> from robodyn import models
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> target = robodyn.frame_pose(arm, [0.3, 0.6])
+        >>> found = robodyn.inverse_kinematics(arm, target, position_only=True)
+        >>> bool(found.success)
+        True
+        >>> bool(np.allclose(robodyn.frame_pose(arm, found.q)[:2, 3], target[:2, 3]))
+        True
     """
     k = model.frame_index(frame)
     targets, lead_t = _targets(target_pose, position_only)

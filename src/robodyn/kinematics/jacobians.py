@@ -192,6 +192,20 @@ def jacobian(model, q, frame="tool", *, point=None, reference: str = "world") ->
     A closed chain (:class:`robodyn.closed.ClosedChain`) takes a full consistent state
     and gives the Jacobian in its actuated coordinates, ``(..., 6, n_a)`` = J_tree W
     (the frame's twist for actuated velocities q̇_a; ``robodyn.closed.velocity_map``).
+
+    Examples:
+        The linear rows of the planar arm's Jacobian, [[−l1 s1 − l2 s12, −l2 s12],
+        [l1 c1 + l2 c12, l2 c12]] at q = (0, π/2):
+
+        >>> import numpy as np, robodyn
+        >>> from robodyn import models
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> J = robodyn.jacobian(arm, [0.0, np.pi / 2])
+        >>> J.shape
+        (6, 2)
+        >>> print(J[:2].round(6))
+        [[-1. -1.]
+         [ 1.  0.]]
     """
     # The fast path (robodyn._fastpath): one plain float64 vector, a frame by name or
     # int, the frame's origin; anything else goes the validating way below.

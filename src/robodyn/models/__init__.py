@@ -63,6 +63,17 @@ def load(name: str, **parameters) -> Model | ClosedChain:
     """Build the built-in robot ``name``; ``parameters`` go to its module's ``build()``.
 
     Raises ``ValueError`` naming the available robots if ``name`` is unknown.
+
+    Examples:
+        A vertical 2R arm with unit links and masses (lecture 003's arm; keyword
+        arguments go to its ``build``):
+
+        >>> from robodyn import models
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> arm.n, arm.joint_names
+        (2, ('joint1', 'joint2'))
+        >>> "puma560" in models.names()
+        True
     """
     if not isinstance(name, str) or name not in _ROBOTS:
         raise ValueError(f"unknown built-in robot {name!r}; available robots are {names()}")

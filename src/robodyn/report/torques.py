@@ -179,6 +179,18 @@ def torque_report(model, trajectory: Trajectory, *, payload=None) -> TorqueRepor
     Raises ``ValueError`` if the trajectory leaves the joint limits or does not fit the
     model (or, for a closed chain, is not consistent, cannot be assembled, or crosses a
     parallel singularity).
+
+    Examples:
+        Held still at q = 0 the peak torque is the gravity torque, and the terms add up:
+
+        >>> import numpy as np, robodyn
+        >>> from robodyn import models, trajectory
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> report = robodyn.torque_report(arm, trajectory.sinusoid([0.0, 0.0], 1.0, 1.0, 100))
+        >>> print(report.peak_torque.round(6))
+        [19.62   4.905]
+        >>> bool(np.allclose(sum(report.terms.values()), report.tau))
+        True
     """
     model = loaded(model, payload)
     if isinstance(model, ElasticModel):

@@ -481,6 +481,21 @@ def simulate(
         ``|q|, |q̇| <= 1e30``; the message gives the time), or an adaptive integrator
         failed otherwise. An exception raised by ``controller.torque`` itself propagates
         unchanged, with the time as a note (``add_note``, Python 3.11+).
+
+    Examples:
+        A plain function ``(t, q, q̇) -> τ`` as the controller: gravity compensation holds the
+        arm where it starts for 1 s (sampled every ``dt`` = 1 ms):
+
+        >>> import numpy as np, robodyn
+        >>> from robodyn import models
+        >>> arm = models.load("planar_2r", l1=1.0, l2=1.0, lc1=0.5, lc2=0.5, m1=1.0, m2=1.0)
+        >>> def hold(t, q, qd):
+        ...     return robodyn.gravity_torque(arm, q)
+        >>> run = robodyn.simulate(arm, hold, 1.0, [0.3, 0.6])
+        >>> run.q.shape
+        (1001, 2)
+        >>> bool(np.abs(run.q[-1] - [0.3, 0.6]).max() < 1e-9)
+        True
     """
     o = SimpleNamespace(
         method=method, dt=dt, control_period=control_period, rtol=rtol, atol=atol,
