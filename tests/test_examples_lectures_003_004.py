@@ -7,6 +7,7 @@ each script names the lecture section it follows and draws its figures.
 """
 
 import ast
+import io
 import os
 import subprocess
 import sys
@@ -47,6 +48,26 @@ def test_docstring_names_the_lecture(script):
     assert set(lines[1]) == {"="} and len(lines[1]) >= len(lines[0]), lines[:2]
     assert LECTURES[script.parent.name] in doc
     assert "section" in doc
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=_id)
+def test_text_cells_are_valid_rest(script):
+    """The docstring and the text cells parse as reST without errors (``|x|`` would be a
+    substitution, ``name_`` a link); Sphinx's own roles (``:func:``) are not known here."""
+    docutils_core = pytest.importorskip("docutils.core")
+    parser = pytest.importorskip("sphinx_gallery.py_source_parser")
+    blocks = parser.split_code_and_text_blocks(str(script))[1]
+    text = "\n\n".join(block[1] for block in blocks if block[0] == "text")
+    stream = io.StringIO()
+    docutils_core.publish_doctree(
+        text, settings_overrides={"warning_stream": stream, "report_level": 2}
+    )
+    problems = [
+        line
+        for line in stream.getvalue().splitlines()
+        if ("ERROR" in line or "WARNING" in line) and "interpreted text role" not in line
+    ]
+    assert not problems, problems
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=_id)

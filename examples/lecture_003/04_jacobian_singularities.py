@@ -79,7 +79,7 @@ assert np.allclose(np.linalg.solve(J, v), qd_closed, atol=1e-12)
 # %%
 # A manipulability map of the 2R arm: sample the joint space, colour the tool
 # positions by w. It is largest at θ2 = ±90° and zero on the outer
-# (stretched, r = l1 + l2) and inner (folded, r = |l1 − l2|) boundaries.
+# (stretched, r = l1 + l2) and inner (folded, ``r = |l1 − l2|``) boundaries.
 
 rng = np.random.default_rng(3)
 samples = rng.uniform(-np.pi, np.pi, size=(4000, 2))

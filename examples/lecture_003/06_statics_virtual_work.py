@@ -49,7 +49,7 @@ assert np.allclose(tau, tau_jt_f(*q, *F), atol=1e-12)
 # The virtual work vanishes to first order
 # ----------------------------------------
 # For a small virtual displacement δq the tool moves ``δp = p(q + δq) − p(q)``;
-# ``τᵀ δq − Fᵀ δp`` is of second order in |δq| (it vanishes for infinitesimal δq).
+# ``τᵀ δq − Fᵀ δp`` is of second order in ``|δq|`` (it vanishes for infinitesimal δq).
 
 direction = np.array([0.6, -0.8])  # a unit virtual displacement direction
 for eps in (1e-3, 1e-4, 1e-5):

@@ -53,8 +53,8 @@ assert np.allclose(Y @ ident.parameters(puma), rd.inverse_dynamics(puma, q_r, qd
 # %%
 # 2. An excitation trajectory
 # ---------------------------
-# Three harmonics of f = 0.1 Hz per joint, within the joint limits, |q̇| ≤ 1 rad/s
-# and |q̈| ≤ 3 rad/s², sampled at 100 Hz for one period (10 s). A few optimiser
+# Three harmonics of f = 0.1 Hz per joint, within the joint limits, ``|q̇| ≤ 1`` rad/s
+# and ``|q̈| ≤ 3`` rad/s², sampled at 100 Hz for one period (10 s). A few optimiser
 # iterations bring cond(W) of the scaled base regressor down.
 
 exc = ident.excitation_trajectory(
@@ -114,7 +114,7 @@ assert qdd_err < 0.1 < raw_err
 # Weighted least squares (``weights="joint"``: one noise level per joint, estimated
 # from the residuals). The error of each base parameter is compared with its
 # estimated standard deviation: with an unbiased estimate the ratios z are about
-# N(0, 1). We assert every |z| < 4 and, for the parameters identified to better than
+# N(0, 1). We assert every ``|z| < 4`` and, for the parameters identified to better than
 # 1 % relative standard deviation, a relative error below 5 %.
 
 est = ident.identify(
