@@ -110,7 +110,8 @@ fig.tight_layout()
 #
 # .. math:: \det J = a_2 \, \sin\theta_5 \,(d_4 c_3 + a_3 s_3)\,(a_2 c_2 + a_3 c_{23} - d_4 s_{23})
 #
-# (derived from the three decoupled singularities and checked numerically here):
+# (a factorisation we checked numerically, below, at random configurations); its
+# three factors are the three singularities:
 # **wrist** (θ5 = 0: axes 4 and 6 align), **elbow** (``d4 c3 + a3 s3 = 0``: the
 # shoulder-wrist distance is extremal in θ3, the arm stretched or folded) and
 # **shoulder** (the wrist centre on axis 1).
