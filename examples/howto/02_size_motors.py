@@ -137,10 +137,11 @@ assert choice.check.success == choice.success
 # A small sweep (serial, no Dask)
 # -------------------------------
 #
-# :func:`robodyn.sizing.sweep` runs one torque report per case of a grid — here two
-# payloads × two ellipse accelerations — into one table (a case that cannot be done
-# is a row with its ``reason``, never an exception). ``scheduler="local"`` would
-# spread the same cases over Dask workers with the same table.
+# :func:`robodyn.sizing.sweep <robodyn.sweep>` runs one torque report per case of a
+# grid — here two payloads × two ellipse accelerations — into one table (a case that
+# cannot be done is a row with its ``reason``, never an exception).
+# ``scheduler="local"`` would spread the same cases over Dask workers with the same
+# table.
 
 table = sizing.sweep(
     {"robot": "puma560", "payload": [0.0, 1.0], "accel": [5 * 9.80665, 15 * 9.80665]}

@@ -24,8 +24,8 @@ puma = rd.models.load("puma560")
 # --------------------------------------
 #
 # A minimum-jerk move of every joint in 1 s, sampled at 1 kHz, held for 0.5 s
-# after. :class:`robodyn.control.Reference` interpolates it (quintic Hermite
-# between the samples) for the controller.
+# after. :class:`robodyn.control.Reference <robodyn.simulation.control.Reference>`
+# interpolates it (quintic Hermite between the samples) for the controller.
 
 q_start = np.zeros(puma.n)
 goal = np.array([0.8, -0.4, 0.5, 0.6, -0.5, 0.7])
@@ -49,9 +49,12 @@ controllers = {
 # ----------------------------
 #
 # With ``method="rk4"`` (or ``"semi_implicit_euler"``), a Model as the plant and a
-# built-in controller, the whole loop — controller, direct model, integrator — is
-# one compiled kernel (compiled once, then cached on disk). The first element of
-# each run is the start state; ``result.q`` is (samples, n).
+# built-in controller whose model, if any, is a Model, the whole loop — controller,
+# direct model, integrator — is one compiled kernel (compiled once, then cached on
+# disk): the two PDs here. The computed-torque controller's provider (with its
+# friction law) takes the general NumPy path at the same fixed step, with the same
+# results to round-off (``simulate``'s docstring lists what compiles). The first
+# sample of each run is the start state; ``result.q`` is (samples, n).
 
 runs = {
     name: rd.simulate(puma, ctl, 1.5, q_start, method="rk4", dt=1e-3, v_eps=v_eps)
@@ -137,14 +140,15 @@ assert gap < 1e-2 * np.abs(tracking_error(fixed)).max()
 # Many rollouts at once
 # ---------------------
 #
-# ``q0`` of shape (N, n) runs N rollouts in the same compiled loop (in parallel
-# threads); here eight start states perturbed around the start, each pulled back
-# onto the motion by the computed-torque controller.
+# ``q0`` of shape (N, n) runs N rollouts in the same compiled loop, in parallel
+# threads. Here eight start states perturbed around the start, on the rigid-body
+# model (``actuators=False`` for the plant and the controller, so that the
+# computed-torque controller's model is a plain Model and the loop compiles); each
+# is pulled back onto the motion.
 
 starts = q_start + np.random.default_rng(0).normal(0.0, 0.05, (8, puma.n))
-batch = rd.simulate(
-    puma, controllers["computed torque"], 1.5, starts, method="rk4", dt=1e-3, v_eps=v_eps
-)
+rigid_ct = control.ComputedTorque(puma, kp, kd, reference, actuators=False)
+batch = rd.simulate(puma, rigid_ct, 1.5, starts, method="rk4", dt=1e-3, actuators=False)
 final = np.abs(batch.q[:, -1] - goal).max()
 print("8 rollouts:", batch.q.shape, f"max final error {final:.1e} rad")
 # e(t) of ë + 40 ė + 400 e = 0 decays as (1 + 20 t) e^(-20 t): below 1e-9 of e(0)

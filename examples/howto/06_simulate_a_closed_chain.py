@@ -23,7 +23,7 @@ from robodyn import closed
 # The built-in crank-rocker (steel bars; crank a, coupler b, rocker c, ground d) is
 # a tree of three revolute joints (crank, coupler, rocker), cut at the
 # coupler–rocker pin B and closed there by a planar loop. Only the crank is
-# actuated. :func:`robodyn.closed.closed_mobility` counts Grübler's formula and
+# actuated. :func:`robodyn.closed_mobility` counts Grübler's formula and
 # the true (instantaneous) mobility from the rank of the closure's Jacobian.
 
 a, b, c, d = 0.10, 0.35, 0.30, 0.40  # m
