@@ -9,6 +9,7 @@ The folder's six scripts take about 30 s together with the Numba cache warm.
 """
 
 import ast
+import io
 import os
 import subprocess
 import sys
@@ -44,6 +45,30 @@ def test_page_has_gallery_header(script):
     assert len(lines) >= 2 and set(lines[1]) == {"="}, lines[:2]
     assert len(lines[1]) >= len(lines[0]), "the '=' line must be as long as the title"
     assert "lecture" in doc and "seeds/00" in doc, f"{script.name}: no lecture section"
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: p.name)
+def test_text_cells_are_valid_rest(script):
+    """Every text cell parses as reST without a warning (a bare ``|x|`` is a
+    substitution reference, an error in the built page); robodyn's roles are stubbed."""
+    parser = pytest.importorskip("sphinx_gallery.py_source_parser")
+    core = pytest.importorskip("docutils.core")
+    from docutils import nodes
+    from docutils.parsers.rst import roles
+
+    def literal(name, rawtext, text, lineno, inliner, options=None, content=None):
+        return [nodes.literal(rawtext, text)], []
+
+    for role in ("func", "class", "mod", "meth", "data", "attr"):
+        roles.register_local_role(role, literal)
+    for block in parser.split_code_and_text_blocks(str(script))[1]:
+        if block.type != "text":
+            continue
+        stream = io.StringIO()
+        core.publish_doctree(
+            block.content, settings_overrides={"warning_stream": stream, "report_level": 2}
+        )
+        assert stream.getvalue() == "", f"{script.name}, line {block.lineno}: {stream.getvalue()}"
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: p.name)

@@ -193,7 +193,7 @@ assert np.allclose(extra, closed_form, rtol=1e-12, atol=1e-12)
 # joint turn), the rotor inertia I_m (motor side; the joint sees the armature
 # N² I_m), joint-side viscous F_v and Coulomb F_s± friction and an optional spring.
 # A datasheet gives friction on the motor side: ``Actuator.from_motor_side``
-# converts it (F_v = N² B_m, F_s = |N| T_c).
+# converts it (F_v = N² B_m, F_s = \|N\| T_c).
 
 drives = (
     rd.Actuator(gear_ratio=100.0, rotor_inertia=2e-5, viscous=0.5, coulomb_pos=1.0),

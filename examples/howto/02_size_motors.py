@@ -32,7 +32,7 @@ report = rd.torque_report(puma, move, payload=1.0)
 print(report.table())
 
 # %%
-# The lecture's two figures per motor are Γmax = max |Γ_m| and Γrms =
+# The lecture's two figures per motor are Γmax = max \|Γ_m\| and Γrms =
 # sqrt(mean Γ_m²) over the samples, with Γ_m = Γ / N on the motor side:
 
 motor = report.tau / puma.gear_ratio
