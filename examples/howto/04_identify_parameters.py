@@ -93,7 +93,7 @@ keep = slice(20, -20)
 result = ident.identify(
     arm, data.q[keep], data.qd[keep], data.qdd[keep], data.tau[keep], weights="joint"
 )
-beta_true = base.matrix @ ident.parameters(truth)
+beta_true = base.from_standard(ident.parameters(truth))  # β = B π
 print(f"{'parameter':8s} {'true':>9s} {'identified':>11s} {'std':>8s}")
 for name, b, v, s in zip(base.names, beta_true, result.values, result.std, strict=True):
     print(f"{name:8s} {b:9.4f} {v:11.4f} {s:8.4f}")
@@ -119,16 +119,14 @@ assert np.all((error < 5 * result.std) | (error < 0.03 * np.abs(beta_true))), er
 # 5. Validate on another motion
 # -----------------------------
 #
-# The identified model should predict torques it was not fitted to. Any standard
-# parameter vector π with B π = β̂ predicts the same torques Y π; the minimum-norm
-# one is used here. (To get a *model* back, ``identify(..., physical=True)`` finds
-# a physically consistent π and :func:`robodyn.identification.with_parameters`
-# turns it into a Model.)
+# The identified model should predict torques it was not fitted to:
+# ``result.predict`` evaluates Y_b β̂ (the base regressor times the estimate). To get
+# a *Model* back, ``identify(..., physical=True)`` finds a physically consistent
+# standard-parameter vector π and :func:`robodyn.identification.with_parameters`
+# turns it into one.
 
 check = rd.trajectory.sinusoid([0.8, 1.2], 0.4, 3.0, 200.0, offset=[0.3, -0.5])
-Y = ident.regressor(arm, check.q, check.qd, check.qdd)
-pi_hat = np.linalg.lstsq(base.matrix, result.values, rcond=None)[0]
-predicted = Y @ pi_hat
+predicted = result.predict(check.q, check.qd, check.qdd)
 actual = rd.inverse_dynamics(truth, check.q, check.qd, check.qdd)
 rms = np.sqrt(((predicted - actual) ** 2).mean(axis=0))
 print("validation RMS error per joint:", rms.round(4), "N m")
