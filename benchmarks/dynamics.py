@@ -122,7 +122,26 @@ def bench_urdf(name, urdf, batch, repeat, threads):
         median_time(lambda: pin.computeGeneralizedGravity(pm, pd, q), repeat),
         "pin.computeGravity",
     )
+    bench_torque_rates(model, qs, vs, accs, repeat)
     bench_mujoco(urdf, model, qs[:2000], vs[:2000], accs[:2000], repeat)
+
+
+def bench_torque_rates(model, qs, vs, accs, repeat):
+    """τ, τ̇, τ̈ per sample against robodyn's own inverse_dynamics (no anchor has τ̈):
+    the ratio < 1 is its cost in RNEAs, inverted."""
+    from robodyn.dynamics.torque_rates import torque_rates
+
+    count = min(len(qs), 10_000)
+    motion = (qs[:count], vs[:count], accs[:count], vs[:count], accs[:count])
+    torque_rates(model, *motion)
+    row(
+        "torque_rates (τ, τ̇, τ̈), batch",
+        median_time(lambda: torque_rates(model, *motion), repeat) / count,
+        median_time(lambda: robodyn.inverse_dynamics(model, *motion[:3], actuators=False), repeat)
+        / count,
+        "robodyn inverse_dynamics",
+        "sample",
+    )
 
 
 def bench_mujoco(urdf, model, qs, vs, accs, repeat):
