@@ -9,6 +9,7 @@ import sympy as sp
 import robodyn
 from conftest import JIT_DISABLED
 from random_models import random_model
+from robodyn._fastpath import STATE_BOUND
 from robodyn.dynamics.torque_rates import TorqueRates, torque_rates
 
 MODELS = ("panda", "ur5", "stanford_arm", "cartesian_3p", "planar_2r")
@@ -187,9 +188,11 @@ def test_wrong_shapes_and_values_are_refused():
         torque_rates(fourbar, *[np.zeros(fourbar.n)] * 5)
 
 
-def test_large_finite_input_gives_finite_output():
-    """Accepted extreme input (|x| up to 1e7, well inside the state bound) stays finite."""
-    model = robodyn.models.load("ur5")
-    x = np.full(model.n, 1e7)
-    got = torque_rates(model, x, x, x, x, x)
+@pytest.mark.parametrize("name", ("ur5", "stanford_arm"))
+def test_inputs_at_the_state_bound_give_finite_output(name):
+    """Every input at ±1e30, the accepted bound (docs/conventions.md): τ̈ is of degree
+    4 in q̇ (times q for prismatic joints), ~1e180 at most, finite."""
+    model = robodyn.models.load(name)
+    x = np.full(model.n, STATE_BOUND)
+    got = torque_rates(model, x, x, -x, x, x)
     assert all(np.isfinite(getattr(got, k)).all() for k in ("tau", "taud", "taudd"))
