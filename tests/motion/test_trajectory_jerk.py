@@ -120,3 +120,17 @@ def test_line_has_no_jerk():
     p0 = frame_pose(model, q0, "tool")[:3, 3]
     traj = cartesian.line(model, p0, p0 + np.array([0.05, 0.0, 0.0]), 0.5, rate=100.0, q0=q0)
     assert traj.qddd is None and traj.qdddd is None
+
+
+def test_polynomial_jerk_overflow_gives_none():
+    """A segment of 1e-80 s: q̈ = 0 at its start, but q⁽⁴⁾ = 360 / T⁴ overflows float64,
+    so both fields are None rather than inf."""
+    traj = polynomial([[0.0], [1.0]], [0.0, 1e-80], 1.0)
+    assert np.isfinite(traj.qdd).all()
+    assert traj.qddd is None and traj.qdddd is None
+
+
+def test_closed_chain_ellipse_has_no_jerk():
+    """A closed chain's passive joints have no q⁽³⁾, q⁽⁴⁾ from assemble: None."""
+    traj = cartesian.ellipse(robodyn.models.load("five_bar"), period=1.0, rate=50.0)
+    assert traj.qddd is None and traj.qdddd is None
