@@ -185,9 +185,6 @@ nitpick_ignore_regex = [
     (r"py:.*", r"(Literal|Optional|Union|Self|TypeAlias|Path|PathLike|Generator)"),
     (r"py:.*", r"(Client|DataFrame|Table|StateSpace|TransferFunction|Future)"),
     (r"py:.*", "(" + "|".join(n for n in dir(builtins) if not n.startswith("_")) + ")"),
-    # Not a name at all: prose that napoleon read as a type ("Not available: ..." opening
-    # a property's docstring, "(n×1)"). A dotted identifier is never matched here.
-    (r"py:.*", r"(?![A-Za-z_][\w.]*$).*"),
 ]
 
 
@@ -294,5 +291,6 @@ def setup(app):
     app.connect("builder-inited", _check_docstrings)
     # before napoleon (priority 500): it must see the normalised sections
     app.connect("autodoc-process-docstring", google_sections.process_docstring, priority=400)
+    app.connect("autodoc-process-docstring", google_sections.restore_attribute_text, priority=600)
     app.connect("missing-reference", _resolve_robodyn)
     return {"parallel_read_safe": True}

@@ -110,3 +110,20 @@ def process_docstring(app, what, name, obj, options, lines):
         if own == " ".join(type(obj).__doc__.split()):
             lines[:] = []
     lines[:] = [escape_bars(line) for line in normalise(lines)]
+
+
+def restore_attribute_text(app, what, name, obj, options, lines):
+    """``autodoc-process-docstring`` (after napoleon): napoleon reads "text: more"
+    opening an attribute's or property's docstring as "type: more"; where that "type"
+    is prose (``J_m = N² I_m (n,) (kg·m², kg)``), put it back in front of the text."""
+    if what not in ("attribute", "property", "data"):
+        return
+    typed = [i for i, line in enumerate(lines) if line.startswith(":type: ")]
+    if len(typed) != 1 or _is_type(lines[typed[0]][len(":type: ") :]):
+        return
+    prose = lines.pop(typed[0])[len(":type: ") :]
+    first = next((i for i, line in enumerate(lines) if line.strip()), None)
+    if first is None:
+        lines.append(prose)
+    else:
+        lines[first] = f"{prose}: {lines[first]}"
