@@ -313,13 +313,13 @@ def _workspace(n):
 
 @batch_kernel
 def _torque_rates_batch(pk, q, qd, qdd, q3, q4, g, out, nchunks):
-    """Batch: out (N, 3, n) from the (N, n) derivatives."""
+    """Batch: out (3, N, n) [order, sample, joint] from the (N, n) derivatives."""
     count = q.shape[0]
     n = q.shape[1]
     for c in prange(nchunks):
         ws = _workspace(n)
         for s in range(c * count // nchunks, (c + 1) * count // nchunks):
-            torque_rates_sample(pk, q[s], qd[s], qdd[s], q3[s], q4[s], g, out[s], ws)
+            torque_rates_sample(pk, q[s], qd[s], qdd[s], q3[s], q4[s], g, out[:, s], ws)
 
 
 def torque_rates(model, q, qd, qdd, qddd, qdddd, *, gravity=None) -> TorqueRates:
@@ -346,7 +346,7 @@ def torque_rates(model, q, qd, qdd, qddd, qdddd, *, gravity=None) -> TorqueRates
     )
     g = gravity_vector(model, gravity)
     count = flats[0].shape[0]
-    out = np.empty((count, 3, model.n))
+    out = np.empty((3, count, model.n))  # each out[k] a C-contiguous result
     _torque_rates_batch(count, model.packed, *flats, g, out)
     shape = (*lead, model.n)
-    return TorqueRates(*(out[:, k].reshape(shape) for k in range(3)))
+    return TorqueRates(*(out[k].reshape(shape) for k in range(3)))
