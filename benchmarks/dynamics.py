@@ -129,7 +129,7 @@ def bench_urdf(name, urdf, batch, repeat, threads):
 def bench_torque_rates(model, qs, vs, accs, repeat):
     """τ, τ̇, τ̈ per sample against robodyn's own inverse_dynamics (no anchor has τ̈):
     the ratio < 1 is its cost in RNEAs, inverted."""
-    from robodyn.dynamics.torque_rates import torque_rates
+    from robodyn.dynamics.time_derivatives import torque_rates
 
     count = min(len(qs), 10_000)
     motion = (qs[:count], vs[:count], accs[:count], vs[:count], accs[:count])

@@ -74,7 +74,7 @@ _LAZY = {
     "elastic_equilibrium": "robodyn.dynamics.elastic",
     "elastic_inverse_dynamics": "robodyn.dynamics.elastic_inverse",
     "resonance": "robodyn.dynamics.elastic_modes",
-    "torque_rates": "robodyn.dynamics.torque_rates",
+    "torque_rates": "robodyn.dynamics.time_derivatives",
     "ElasticComparison": "robodyn.report.elastic",
     "elastic_comparison": "robodyn.report.elastic",
     # closed chains

@@ -184,7 +184,7 @@ def test_damped_transmission_along_a_trajectory_is_the_direct_models_inverse():
     # exact τ_J(t) of the analytic motion (time constants D/K from 0.1 s to 0.3 ms)
     from scipy.integrate import solve_ivp
 
-    from robodyn.dynamics.torque_rates import torque_rates
+    from robodyn.dynamics.time_derivatives import torque_rates
 
     k, d = em.stiffness, em.damping
     ref = solve_ivp(

@@ -36,8 +36,8 @@ _LAZY = {
     "resonance": "elastic_modes",
     "ElasticInverse": "elastic_inverse",
     "elastic_inverse_dynamics": "elastic_inverse",
-    "TorqueRates": "torque_rates",
-    "torque_rates": "torque_rates",
+    "TorqueRates": "time_derivatives",
+    "torque_rates": "time_derivatives",
 }
 
 

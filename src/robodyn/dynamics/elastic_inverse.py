@@ -10,7 +10,7 @@ Given the link motion q(t), the link equation gives the transmission torque τ_J
 the motor must lead the link by the deflection δ = θ − q that transmits it. Without
 damping (D = 0) δ = K⁻¹ τ_J, so θ̈ = q̈ + K⁻¹ τ̈_J: the motor torque needs the second time
 derivative of τ_J, hence the link motion's jerk q⁽³⁾ and snap q⁽⁴⁾
-(:func:`robodyn.dynamics.torque_rates`). Trajectories from ``robodyn.trajectory.sinusoid``,
+(:func:`robodyn.torque_rates`). Trajectories from ``robodyn.trajectory.sinusoid``,
 ``polynomial``, ``minimum_jerk`` and the Cartesian paths carry them (``qddd``, ``qdddd``);
 a trapezoidal profile does not (its jerk is impulsive), and is refused.
 
@@ -31,7 +31,7 @@ import numpy as np
 
 from .elastic import _check_emodel
 from .friction import coulomb_torque
-from .torque_rates import torque_rates
+from .time_derivatives import torque_rates
 
 __all__ = ["ElasticInverse", "elastic_inverse_dynamics", "trajectory_inverse"]
 

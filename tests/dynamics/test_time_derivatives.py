@@ -1,4 +1,4 @@
-"""τ, τ̇, τ̈ of the rigid-body inverse dynamics (robodyn.dynamics.torque_rates)."""
+"""τ, τ̇, τ̈ of the rigid-body inverse dynamics (robodyn.dynamics.time_derivatives)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import robodyn
 from conftest import JIT_DISABLED
 from random_models import random_model
 from robodyn._fastpath import STATE_BOUND
-from robodyn.dynamics.torque_rates import TorqueRates, torque_rates
+from robodyn.dynamics.time_derivatives import TorqueRates, torque_rates
 
 MODELS = ("panda", "ur5", "stanford_arm", "cartesian_3p", "planar_2r")
 
