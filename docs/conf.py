@@ -164,7 +164,6 @@ sphinx_gallery_conf = {
     "within_subsection_order": "FileNameSortKey",
     "download_all_examples": False,
     "remove_config_comments": True,
-    "write_computation_times": False,  # else a root sg_execution_times page joins Topics
     "plot_gallery": "True",
     "show_memory": False,
     "show_signature": False,
