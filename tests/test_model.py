@@ -94,7 +94,7 @@ def test_replace_returns_a_new_model():
     m2 = m.replace(gravity=(0, 0, 0))
     np.testing.assert_array_equal(m.gravity, [0, 0, -10])
     np.testing.assert_array_equal(m2.gravity, [0, 0, 0])
-    with pytest.raises(TypeError, match="unknown Model fields"):
+    with pytest.raises(ValueError, match="unknown Model fields"):
         m.replace(colour="red")
 
 

@@ -380,11 +380,12 @@ class Model:
         )
 
     def replace(self, **changes) -> Model:
-        """A new model with some description fields changed (e.g. ``gravity=...``)."""
+        """A new model with some description fields changed (e.g. ``gravity=...``,
+        ``actuators=[...]``); an unknown field is a ``ValueError`` listing the fields."""
         d = self.description()
         unknown = set(changes) - set(d)
         if unknown:
-            raise TypeError(f"unknown Model fields {sorted(unknown)}; fields are {sorted(d)}")
+            raise ValueError(f"unknown Model fields {sorted(unknown)}; fields are {sorted(d)}")
         d.update(changes)
         return Model(**d)
 

@@ -11,8 +11,9 @@ the motor must lead the link by the deflection δ = θ − q that transmits it. 
 damping (D = 0) δ = K⁻¹ τ_J, so θ̈ = q̈ + K⁻¹ τ̈_J: the motor torque needs the second time
 derivative of τ_J, hence the link motion's jerk q⁽³⁾ and snap q⁽⁴⁾
 (:func:`robodyn.torque_rates`). Trajectories from ``robodyn.trajectory.sinusoid``,
-``polynomial``, ``minimum_jerk`` and the Cartesian paths carry them (``qddd``, ``qdddd``);
-a trapezoidal profile does not (its jerk is impulsive), and is refused.
+``polynomial``, ``minimum_jerk`` and an open chain's ``cartesian.ellipse`` / ``circle``
+carry them (``qddd``, ``qdddd``); a trapezoidal profile (its jerk is impulsive) and a
+``cartesian.line`` do not, and are refused.
 
 With damping (D > 0) the deflection obeys the first-order filter D δ̇ + K δ = τ_J: it is
 not a function of the instant but of the motion's past, so it is integrated along a
@@ -163,8 +164,9 @@ def trajectory_inverse(emodel, trajectory, *, gravity=None) -> ElasticInverse:
         raise ValueError(
             "the elastic-joint inverse model needs the trajectory's jerk and snap "
             f"(qddd, qdddd), which {trajectory.description or 'this trajectory'!r} does not "
-            "carry: robodyn.trajectory.sinusoid, polynomial, minimum_jerk and the Cartesian "
-            "paths give them; a trapezoidal profile cannot (its jerk is impulsive)"
+            "carry: robodyn.trajectory.sinusoid, polynomial, minimum_jerk and an open chain's "
+            "cartesian.ellipse and circle give them; a trapezoidal profile cannot (its jerk "
+            "is impulsive), nor cartesian.line"
         )
     tau_j, tau_jd, tau_jdd = _transmission_rates(emodel, q, qd, qdd, qddd, qdddd, gravity)
     k, dmp = emodel.stiffness, emodel.damping

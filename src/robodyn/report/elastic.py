@@ -92,9 +92,9 @@ def elastic_comparison(model, trajectory: Trajectory, *, payload=None) -> Elasti
         model: an :class:`~robodyn.dynamics.elastic.ElasticModel`; its ``rigid`` model is
             the stiff-structure one compared against.
         trajectory: the desired link motion (N, n), carrying its jerk and snap
-            (``qddd``, ``qdddd``: the sinusoid, polynomial, minimum-jerk and Cartesian
-            generators do); its samples must be evenly spaced or not, any rate: with
-            damped transmissions the deflection's filter is integrated between samples.
+            (``qddd``, ``qdddd``: the sinusoid, polynomial and minimum-jerk generators and
+            an open chain's Cartesian ellipse and circle do), sampled at any times (with
+            damped transmissions the deflection's filter is integrated between samples).
         payload: as ``robodyn.torque_report``'s (``None``, a mass in kg at the tool, or a
             :class:`robodyn.payload.Payload`).
 
