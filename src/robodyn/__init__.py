@@ -50,6 +50,7 @@ _LAZY = {
     "singular_values": "robodyn.kinematics",
     # statics and dynamics
     "static_torques": "robodyn.statics",
+    "describe": "robodyn.summary",
     "coriolis_matrix": "robodyn.dynamics",
     "forward_dynamics": "robodyn.dynamics",
     "gravity_torque": "robodyn.dynamics",
@@ -170,6 +171,7 @@ __all__ = [
     "condition_number",
     "control",
     "coriolis_matrix",
+    "describe",
     "elastic_comparison",
     "elastic_energy",
     "elastic_equilibrium",

@@ -51,7 +51,7 @@ from ._cli_motion import (
     add_motion_options,
     motion_of,
 )
-from .model import Model, ModelError, tree_of
+from .model import Model, ModelError
 
 # The rest of the library (Numba kernels, the closed-chain package, Matplotlib) is
 # imported inside the commands that use it, so `robodyn --help` and `robodyn models`
@@ -91,72 +91,11 @@ def _parse_q(text: str | None, model: Model) -> np.ndarray:
     return q
 
 
-def _num(x: float, width: int = 9) -> str:
-    if np.isinf(x):
-        return f"{'inf' if x > 0 else '-inf':>{width}}"
-    return f"{x:>{width}.4g}"
-
-
 def format_info(model: Model, q: np.ndarray) -> str:
-    """The text ``robodyn info`` prints: description, parameters and a pose at ``q``.
+    """The text ``robodyn info`` prints: :func:`robodyn.describe` at ``q``."""
+    from .summary import describe
 
-    A closed chain: its spanning tree's, with a line naming its loops and actuated joints.
-    """
-    from .closed.chain import is_closed
-    from .kinematics import frame_pose
-
-    closed = model if is_closed(model) else None
-    model = tree_of(model)
-    kinds = ("revolute", "prismatic")
-    lines = [f"{model.name}: {model.n} joints, {len(model.frame_names)} frames"]
-    if closed is not None:
-        loops = ", ".join(
-            f"{lp.name} ({lp.kind}: {lp.frame_a}, {lp.frame_b})" for lp in closed.loops
-        )
-        lines.append(f"closed chain: actuated {list(closed.actuated_names)}, loops {loops}")
-    if model.source:
-        lines.append(f"source: {model.source}")
-    lines.append(f"gravity: {np.array2string(model.gravity, precision=4)} m/s^2 (base frame)")
-    lines.append("")
-    lines.append("joints  (limits in rad or m; friction on the joint side, N m or N)")
-    lines.append(
-        f"  {'#':>2} {'name':<16} {'kind':<9} {'parent':<14} {'q_min':>9} {'q_max':>9}"
-        f" {'gear':>9} {'I_rotor':>9} {'F_v':>9} {'F_s+':>9} {'F_s-':>9}"
-    )
-    for i in range(model.n):
-        p = model.parent[i]
-        parent = "base" if p < 0 else model.joint_names[p]
-        lines.append(
-            f"  {i:>2} {model.joint_names[i]:<16} {kinds[model.kind[i]]:<9} {parent:<14}"
-            f"{_num(model.q_min[i], 10)}{_num(model.q_max[i], 10)}"
-            f"{_num(model.gear_ratio[i], 10)}{_num(model.rotor_inertia[i], 10)}"
-            f"{_num(model.viscous[i], 10)}{_num(model.coulomb_pos[i], 10)}"
-            f"{_num(model.coulomb_neg[i], 10)}"
-        )
-    lines.append("")
-    lines.append(
-        "bodies  (mass kg; CoM m in the joint frame; principal moments kg m^2 at the CoM)"
-    )
-    for i in range(model.n):
-        lam = np.linalg.eigvalsh(model.inertia[i])
-        lines.append(
-            f"  {i:>2} {model.joint_names[i]:<16} m = {model.mass[i]:<9.4g} "
-            f"com = {np.array2string(model.com[i], precision=4, suppress_small=True):<28} "
-            f"I = {np.array2string(lam, precision=4)}"
-        )
-    lines.append(f"  total mass {model.mass.sum():.4g} kg")
-    lines.append("")
-    lines.append(f"frames: {', '.join(model.frame_names)}")
-    lines.append("")
-    lines.append(f"pose at q = {np.array2string(q, precision=4, separator=', ')}:")
-    shown = [f for f in ("tool",) if f in model.frame_names] or list(model.frame_names[-1:])
-    for f in shown:
-        t = frame_pose(model, q, f)
-        pos = np.array2string(t[:3, 3], precision=5, suppress_small=True)
-        lines.append(f"  {f}: position {pos} m")
-        for row in t[:3, :3]:
-            lines.append(f"      {np.array2string(row, precision=5, suppress_small=True)}")
-    return "\n".join(lines)
+    return describe(model, q)
 
 
 def _check_finite(report, args) -> None:
