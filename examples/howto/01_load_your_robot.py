@@ -162,11 +162,10 @@ print("tool at q = 0:", x_tool, "m")
 # -----------------
 #
 # ``robodyn info FILE`` prints the joints, inertial and motor parameters, frames and
-# the tool pose; from Python the same text comes from the command-line entry point.
+# the tool pose; from Python the same text is :func:`robodyn.describe` (at ``q``,
+# default zeros).
 
-from robodyn.cli import main as robodyn_cli  # noqa: E402
-
-robodyn_cli(["info", urdf_path])
+print(rd.describe(rd.load_urdf(urdf_path)))
 
 # %%
 # Add a payload
