@@ -67,6 +67,8 @@ html_theme = "pydata_sphinx_theme"
 html_title = f"robodyn {release}"
 html_theme_options = {
     "navigation_with_keys": False,
+    # Tutorials, How-to, API reference in the header; the topic pages under "More"
+    "header_links_before_dropdown": 3,
     "show_toc_level": 2,
     "secondary_sidebar_items": ["page-toc"],
 }
@@ -89,7 +91,7 @@ napoleon_preprocess_types = False
 
 autosummary_generate = True
 autosummary_imported_members = False
-autodoc_default_options = {"members": True, "undoc-members": False, "show-inheritance": False}
+autodoc_default_options = {"members": True}  # a key present is an option set, even False
 autodoc_member_order = "bysource"
 autodoc_typehints = "signature"
 autodoc_class_signature = "mixed"
@@ -239,6 +241,27 @@ def _unique_short_name(app, target: str) -> object | None:
     return next(iter(found.values())) if len(found) == 1 else None
 
 
+def _field_owner(target: str, context: str | None, klass: str | None) -> type | None:
+    """The class that names ``target`` as one of its fields or instance attributes
+    without a docstring of its own (``LookupTable.memory_bytes``; ``first`` written
+    inside ``ElasticModes``): its Attributes section describes it, so the link goes to
+    the class. None when no such class is found."""
+    owner_name, _, field = target.rpartition(".")
+    if owner_name:
+        owners = [_lookup(owner_name, context)]
+    else:  # the classes around the docstring: its own path, then the py:class context
+        parts = (context or "").split(".")
+        owners = [_lookup(".".join(parts[:i]), None) for i in range(len(parts), 1, -1)]
+        owners += [_lookup(klass, context)] if klass else []
+    for owner in owners:
+        if not isinstance(owner, type):
+            continue
+        doc = owner.__doc__ or ""
+        if field in getattr(owner, "__annotations__", {}) or re.search(rf"\b{field}\b", doc):
+            return owner
+    return None
+
+
 def _resolve_robodyn(app, env, node, contnode):
     """``missing-reference``: a robodyn name that exists resolves to the page where that
     same object is documented (``robodyn.model.Model`` -> ``robodyn.Model``); an
@@ -254,15 +277,8 @@ def _resolve_robodyn(app, env, node, contnode):
     obj = _lookup(target, source.group(1) if source else None) or _lookup(target, module)
     if obj is None:
         obj = _unique_short_name(app, target)
-    if obj is None and "." in target:
-        # a field or instance attribute without a docstring of its own
-        # (``LookupTable.memory_bytes``) that the class's Attributes name: link the class
-        owner, _, field = target.rpartition(".")
-        owner = _lookup(owner, source.group(1) if source else module)
-        named = field in getattr(owner, "__annotations__", {}) or re.search(
-            rf"\b{re.escape(field)}\b", getattr(owner, "__doc__", None) or ""
-        )
-        obj = owner if isinstance(owner, type) and named else None
+    if obj is None:
+        obj = _field_owner(target, source.group(1) if source else module, node.get("py:class"))
     if obj is None:
         return None
     name = _documented(app).get(id(obj))
@@ -273,6 +289,17 @@ def _resolve_robodyn(app, env, node, contnode):
         if found:
             return found[0][1]
     return contnode
+
+
+def _skip_fields(app, what, name, obj, skip, options):
+    """``autodoc-skip-member``: a class's plain data fields are skipped (its docstring's
+    Attributes section describes them, rendered as the class's Variables); methods and
+    properties are kept. None elsewhere: autodoc decides."""
+    if what != "class" or skip:
+        return None
+    if inspect.isroutine(obj) or isinstance(obj, (property, classmethod, staticmethod)):
+        return None
+    return True
 
 
 def _check_docstrings(app) -> None:
@@ -292,4 +319,5 @@ def setup(app):
     app.connect("autodoc-process-docstring", google_sections.process_docstring, priority=400)
     app.connect("autodoc-process-docstring", google_sections.restore_attribute_text, priority=600)
     app.connect("missing-reference", _resolve_robodyn)
+    app.connect("autodoc-skip-member", _skip_fields)
     return {"parallel_read_safe": True}

@@ -3,8 +3,8 @@
 The build itself (``make -C docs html``, warnings as errors) runs in CI (.ci/run). Here:
 every public name has a docstring (the check docs/conf.py also runs at build time),
 every tutorial or how-to script opens with a reST title docstring (sphinx-gallery
-needs one), each gallery folder has its header, and the index's toctree lists the
-galleries, the how-to pages and the API reference.
+needs one), each gallery folder has its header, and the index's toctrees list the
+galleries, the how-to pages, the topics and the API reference.
 """
 
 from __future__ import annotations
@@ -70,13 +70,15 @@ def test_gallery_has_its_header_and_is_configured(gallery):
 
 
 def test_index_toctree_lists_the_galleries():
-    """The index links every tutorial gallery, the how-to gallery, the topics glob and
-    the API reference."""
+    """The index's toctrees hold the tutorials, how-to, API reference and the topics
+    glob; the tutorials page lists each lecture's gallery."""
     index = (DOCS / "index.md").read_text()
+    for page in ("lectures/index", "howto/index", "api/index"):
+        assert f"\n{page}\n" in index, page
+    assert ":glob:" in index and ":caption: Topics" in index
+    lectures = (DOCS / "lectures" / "index.md").read_text()
     for gallery in GALLERIES[:4]:
-        assert f"tutorials/{gallery}/index" in index
-    assert "howto/index" in index and "api/index" in index
-    assert ":glob:" in index
+        assert f"../tutorials/{gallery}/index" in lectures, gallery
 
 
 def test_sections_are_normalised_for_napoleon():
