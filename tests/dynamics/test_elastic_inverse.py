@@ -43,6 +43,24 @@ def _closed_form(K, t, amp=AMP, w=2 * np.pi * FREQ):
     return N * N * IM * (qdd + tjdd / K) + KVIS * (qd + tjd / K) + tj, q + tj / K
 
 
+def _simulate_from(em, tau, t_final, start):
+    """The elastic model simulated under ``tau(t)`` from the link state ``start`` (q, q̇,
+    q̈, q⁽³⁾, q⁽⁴⁾ at t = 0) with the motors where the inverse model puts them."""
+    motors = elastic_inverse_dynamics(em, *start)
+    sim = rd.simulate(
+        em,
+        tau,
+        t_final,
+        np.concatenate([start[0], motors.motor_q]),
+        np.concatenate([start[1], motors.motor_qd]),
+        rtol=1e-12,
+        atol=1e-12,
+        dt=0.01,
+    )
+    assert sim.success, sim.reason
+    return sim
+
+
 @pytest.mark.parametrize("amp", [AMP, 5.0])
 def test_one_dof_motor_torque_equals_the_closed_form(amp):
     K = 300.0
@@ -69,19 +87,7 @@ def test_one_dof_direct_model_under_that_torque_reproduces_the_motion():
     def tau(t):
         return np.atleast_1d(_closed_form(K, np.asarray(t, dtype=float), AMP, w)[0])
 
-    q0, qd0, *_ = (np.atleast_1d(x) for x in _sine(AMP, w, np.array(0.0)))
-    start = elastic_inverse_dynamics(em, *(np.atleast_1d(x) for x in _sine(AMP, w, 0.0)))
-    sim = rd.simulate(
-        em,
-        tau,
-        2.0,
-        np.concatenate([q0, start.motor_q]),
-        np.concatenate([qd0, start.motor_qd]),
-        rtol=1e-12,
-        atol=1e-12,
-        dt=0.01,
-    )
-    assert sim.success, sim.reason
+    sim = _simulate_from(em, tau, 2.0, [np.atleast_1d(x) for x in _sine(AMP, w, 0.0)])
     q_want = _sine(AMP, w, sim.t)[0]
     assert np.abs(sim.q[:, 0] - q_want).max() < 1e-8
     np.testing.assert_allclose(sim.tau[:, 0], tau(sim.t), atol=1e-12)
@@ -131,19 +137,7 @@ def test_panda_inverse_then_direct_round_trip():
     def tau(t):
         return elastic_inverse_dynamics(em, *_sines(n, t)).tau
 
-    start = elastic_inverse_dynamics(em, *_sines(n, 0.0))
-    q0, qd0 = _sines(n, 0.0)[:2]
-    sim = rd.simulate(
-        em,
-        tau,
-        0.5,
-        np.concatenate([q0, start.motor_q]),
-        np.concatenate([qd0, start.motor_qd]),
-        rtol=1e-12,
-        atol=1e-12,
-        dt=0.01,
-    )
-    assert sim.success, sim.reason
+    sim = _simulate_from(em, tau, 0.5, _sines(n, 0.0))
     want = _sines(n, sim.t)
     assert np.abs(sim.q - want[0]).max() < 1e-8
     assert np.abs(sim.motor_q - elastic_inverse_dynamics(em, *want).motor_q).max() < 1e-8

@@ -136,3 +136,13 @@ def check_controller(controller, method, control_period) -> None:
             f"calls); with the adaptive method {method!r} give control_period= for a "
             "zero-order hold"
         )
+
+
+def tolerances(o) -> tuple:
+    """simulate's ``rtol``, ``atol`` and ``max_step`` (``o``: its options), each checked
+    positive (``max_step`` may stay inf)."""
+    return (
+        positive_float(o.rtol, "rtol"),
+        positive_float(o.atol, "atol"),
+        positive_float(o.max_step, "max_step") if o.max_step != np.inf else np.inf,
+    )

@@ -23,6 +23,7 @@ from ..dynamics.elastic import (
 from ..dynamics.elastic import elastic_forward_dynamics as _efd
 from . import _inputs, _rollouts
 from ._arguments import check_controller, hold_every, time_grid, vector
+from ._arguments import tolerances as checked_tolerances
 from ._integrators import Diverged, _finite, _in_range, controller_torque
 from .regularisation import _AUTO_MARGIN, _AUTO_V_EPS, _STABLE, _given_v_eps, check_method
 from .result import SimulationResult, limit_report
@@ -160,11 +161,7 @@ def simulate_elastic(emodel, controller, t_final, q0, qd0, o, keep, integrate):
     dt = positive_float(o.dt, "dt")
     x0, v0 = _initial(emodel, q0, qd0)
     check_method(o.method)
-    tolerances = (
-        positive_float(o.rtol, "rtol"),
-        positive_float(o.atol, "atol"),
-        positive_float(o.max_step, "max_step") if o.max_step != np.inf else np.inf,
-    )
+    tolerances = checked_tolerances(o)
     times = time_grid(t_final, dt)
     every = hold_every(o.control_period, dt)
     ctrl = _controller(emodel, controller, times, every, o)

@@ -37,6 +37,7 @@ from ._arguments import (
     torque_hint,
     vector,
 )
+from ._arguments import tolerances as checked_tolerances
 from ._integrators import (
     Diverged,
     accelerations,
@@ -129,11 +130,7 @@ def _prepare(model, controller, t_final, q0, qd0, o) -> SimpleNamespace:
     q0 = vector(q0, n, "q0")
     qd0 = np.zeros(n) if qd0 is None else vector(qd0, n, "qd0")
     check_method(o.method)
-    tolerances = (
-        positive_float(o.rtol, "rtol"),
-        positive_float(o.atol, "atol"),
-        positive_float(o.max_step, "max_step") if o.max_step != np.inf else np.inf,
-    )
+    tolerances = checked_tolerances(o)
     times = time_grid(t_final, dt)
     every = hold_every(o.control_period, dt)
     f_ext = external(o.f_ext, provider, n)
