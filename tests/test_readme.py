@@ -235,3 +235,18 @@ def test_tour_state_space_operational_space_and_a_function_input(tour):
     np.testing.assert_allclose(jac.T @ force, tour["tau"], rtol=1e-9, atol=1e-9)
     held = tour["held"].q
     np.testing.assert_allclose(held, np.broadcast_to(q0, held.shape), rtol=0, atol=1e-9)
+
+
+def test_tour_elastic_comparison(tour):
+    """The tour's elastic PUMA: the rigid torques are torque_report's, the elastic ones
+    the elastic inverse model's at each sample, and the quoted first resonance holds."""
+    effects, sine = tour["effects"], tour["sine"]
+    rigid = robodyn.torque_report(tour["puma"], sine)
+    np.testing.assert_array_equal(effects.tau_rigid, rigid.tau)
+    k = 137
+    inv = robodyn.elastic_inverse_dynamics(
+        tour["soft"], sine.q[k], sine.qd[k], sine.qdd[k], sine.qddd[k], sine.qdddd[k]
+    )
+    np.testing.assert_allclose(effects.tau_elastic[k], inv.tau, rtol=1e-12, atol=1e-12)
+    assert round(effects.lowest_resonance, 1) == 10.6
+    assert 0 < effects.relative_difference.max() < 0.01  # under 1 % on this slow motion
