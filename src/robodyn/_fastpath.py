@@ -33,11 +33,18 @@ GRAVITY = types.Array(types.float64, 1, "C", readonly=True)  # Model.gravity
 
 
 F64 = np.dtype(np.float64)  # the native float64 dtype (a '>f8' array's dtype is another)
+# A one-axis array of 8-byte items with strides (8,) is C-contiguous; one comparison of
+# the strides tuple checks both (~45 ns against ~65 ns for ``ndim`` and ``flags``). A
+# vector of length 0 or 1 with other strides is contiguous too but goes the validating
+# way, with the same result.
+STRIDE = (8,)
 
 
 def is_vector(a) -> bool:
-    """True when ``a`` is a plain NumPy float64 vector a fast path's entry may take."""
-    return type(a) is NDARRAY and a.ndim == 1 and a.dtype is F64 and a.flags.c_contiguous
+    """True when ``a`` is a plain NumPy float64 vector a fast path's entry may take:
+    exactly ``np.ndarray``, one axis, native float64, C-contiguous (strides ``(8,)``).
+    The hot paths inline this test (a Python call costs ~50 ns)."""
+    return type(a) is NDARRAY and a.strides == STRIDE and a.dtype is F64
 
 
 def entry(dispatcher):

@@ -7,9 +7,20 @@ from numba import njit, prange, types
 
 from .. import _validate
 from .._batch import batch_kernel
-from .._fastpath import JIT_DISABLED, MATRIX, PACKED, VECTOR, entry, is_vector, vector_ok
+from .._fastpath import (
+    F64,
+    JIT_DISABLED,
+    MATRIX,
+    NDARRAY,
+    PACKED,
+    STRIDE,
+    VECTOR,
+    entry,
+    vector_ok,
+)
 from .._layout import COM, MASS
 from ..model import Model, tree_of
+from ._chain import chain_frame, is_chain
 from ._kernels import body_poses, scratch_matrices, scratch_matrix
 
 POSES = types.float64[:, :, ::1]  # (n, 4, 4), C-contiguous
@@ -87,6 +98,9 @@ def _frame_one(pk, q, joint, tf, out):
     n = pk.shape[0]
     if not vector_ok(q, n):
         return False
+    if joint >= 0 and is_chain(pk, joint):  # ~0.3 µs less: no (n, 4, 4) poses
+        chain_frame(pk, q, joint, tf, out)
+        return True
     w = np.empty(12 + 16 * n)
     t = scratch_matrices(w, 12, n, 4, 4)
     _frame_sample(pk, q, joint, tf, out, scratch_matrix(w, 0, 3, 3), w[9:12], t)
@@ -141,7 +155,14 @@ def forward_kinematics(model, q) -> np.ndarray:
         >>> print(poses[1][:3, 3].round(6))              # body 2's origin, at the elbow
         [1. 0. 0.]
     """
-    if type(model) is Model and is_vector(q) and not JIT_DISABLED:
+    # The fast path (robodyn._fastpath; its is_vector test inlined).
+    if (
+        type(model) is Model
+        and type(q) is NDARRAY
+        and q.strides == STRIDE
+        and q.dtype is F64
+        and not JIT_DISABLED
+    ):
         out = np.empty((model.n, 4, 4))
         if _FK_ONE(model.packed, q, out):
             return out
@@ -170,11 +191,13 @@ def frame_pose(model, q, frame="tool") -> np.ndarray:
          [ 0.  0.  1.  0.]
          [ 0.  0.  0.  1.]]
     """
-    # The fast path (robodyn._fastpath): a plain float64 vector and a frame by name or
-    # int. Anything it does not take goes the validating way.
+    # The fast path (robodyn._fastpath, its is_vector test inlined): a plain float64
+    # vector and a frame by name or int. Anything it does not take goes the validating way.
     if (
         type(model) is Model
-        and is_vector(q)
+        and type(q) is NDARRAY
+        and q.strides == STRIDE
+        and q.dtype is F64
         and (type(frame) is str or type(frame) is int)
         and not JIT_DISABLED
     ):

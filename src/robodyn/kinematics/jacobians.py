@@ -18,9 +18,20 @@ from numba import njit, prange, types
 
 from .. import _validate
 from .._batch import batch_kernel
-from .._fastpath import JIT_DISABLED, MATRIX, PACKED, VECTOR, entry, is_vector, vector_ok
+from .._fastpath import (
+    F64,
+    JIT_DISABLED,
+    MATRIX,
+    NDARRAY,
+    PACKED,
+    STRIDE,
+    VECTOR,
+    entry,
+    vector_ok,
+)
 from .._layout import AXIS, COM, KIND, PARENT
 from ..model import Model
+from ._chain import chain_jacobian, is_chain
 from ._kernels import body_poses, scratch_matrices, scratch_matrix
 
 _REFERENCES = {"world": 0, "local": 1, "spatial": 2}
@@ -133,6 +144,9 @@ def _jacobian_one(pk, q, joint, tf, ref, out):
     n = pk.shape[0]
     if not vector_ok(q, n):
         return False
+    if joint >= 0 and is_chain(pk, joint):  # no (n, 4, 4) poses: robodyn.kinematics._chain
+        chain_jacobian(pk, q, joint, tf, ref, out)
+        return True
     w = np.empty(27 + 16 * n)
     rl, rf, pl, p, zero = (
         scratch_matrix(w, 0, 3, 3),
@@ -207,11 +221,14 @@ def jacobian(model, q, frame="tool", *, point=None, reference: str = "world") ->
         [[-1. -1.]
          [ 1.  0.]]
     """
-    # The fast path (robodyn._fastpath): one plain float64 vector, a frame by name or
-    # int, the frame's origin; anything else goes the validating way below.
+    # The fast path (robodyn._fastpath, its is_vector test inlined): one plain float64
+    # vector, a frame by name or int, the frame's origin; anything else goes the
+    # validating way below.
     if (
         type(model) is Model
-        and is_vector(q)
+        and type(q) is NDARRAY
+        and q.strides == STRIDE
+        and q.dtype is F64
         and point is None
         and type(reference) is str
         and (type(frame) is str or type(frame) is int)
