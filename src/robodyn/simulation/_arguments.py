@@ -14,7 +14,7 @@ from ..closed.chain import is_closed
 from ..closed.dynamics import _baumgarte, check_consistent
 from ..model import Model
 from .closed_provider import ClosedChainDynamics
-from .control import as_dynamics
+from .providers import as_dynamics
 from .regularisation import ADAPTIVE_METHODS
 
 _MAX_STEPS = 50_000_000

@@ -28,11 +28,10 @@ from .control import (
     ComputedTorque,
     FeedForwardPD,
     GravityCompensatedPD,
-    ModelDynamics,
     Reference,
-    _without_coulomb,
 )
 from .lookup import LookupTable
+from .providers import ModelDynamics, _without_coulomb
 from .regularisation import FIXED_STEP_METHODS
 
 # Tests set this False to force the general path (the two must agree).

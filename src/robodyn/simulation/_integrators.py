@@ -19,7 +19,7 @@ from ..closed.assembly import maps_from
 from ..closed.constraints import closure_terms
 from ..closed.dynamics import accelerations as _closed_accelerations
 from ..dynamics import forward_dynamics
-from .control import _without_coulomb
+from .providers import _without_coulomb
 
 # The dynamics functions accept states and torques within ±STATE_BOUND (1e30,
 # docs/conventions.md "Accepted ranges"); beyond it a motion has diverged and a torque

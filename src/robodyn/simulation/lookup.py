@@ -29,7 +29,7 @@ from ..dynamics import gravity_torque, mass_matrix
 from ..dynamics.friction import passive_torque
 from ..model import Model
 from ._lookup_kernels import interpolate, pack_groups
-from .control import _joint_springs
+from .providers import _joint_springs
 from .simplification import DynamicsError, dynamics_error, joint_ranges
 
 __all__ = ["LookupTable", "TableGroup", "lookup_table"]

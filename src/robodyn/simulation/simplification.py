@@ -29,7 +29,7 @@ from .._validate import positive_float, positive_int, threshold
 from ..dynamics import gravity_torque, mass_matrix, potential_energy
 from ..dynamics.friction import passive_torque
 from ..model import PRISMATIC, REVOLUTE, Model
-from .control import ModelDynamics, _joint_springs, as_dynamics
+from .providers import ModelDynamics, _joint_springs, as_dynamics
 
 __all__ = [
     "DynamicsError",
