@@ -57,7 +57,17 @@ from numba import njit, prange, types
 
 from .. import _validate
 from .._batch import batch_kernel
-from .._fastpath import JIT_DISABLED, MATRIX, PACKED, VECTOR, entry, is_vector, vector_ok
+from .._fastpath import (
+    F64,
+    JIT_DISABLED,
+    MATRIX,
+    NDARRAY,
+    PACKED,
+    STRIDE,
+    VECTOR,
+    entry,
+    vector_ok,
+)
 from .._layout import AXIS, COM, INERTIA, KIND, MASS, PARENT
 from ..kinematics._kernels import body_poses, scratch_matrices, scratch_matrix
 from ..model import Model
@@ -387,12 +397,17 @@ def coriolis_matrix(model, q, qd) -> np.ndarray:
     conventions: ``docs/conventions.md``.
     """
     if (
-        type(model) is Model  # robodyn._fastpath: plain float64 vectors, one state
-        and is_vector(q)
-        and is_vector(qd)
+        type(model) is Model  # robodyn._fastpath: plain float64 vectors (is_vector inlined)
+        and type(q) is NDARRAY
+        and type(qd) is NDARRAY
+        and q.strides == STRIDE
+        and qd.strides == STRIDE
+        and q.dtype is F64
+        and qd.dtype is F64
         and not JIT_DISABLED
     ):
-        c = np.empty((model.n, model.n))
+        n = model.n
+        c = np.empty((n, n))
         if _CORIOLIS_ONE(model.packed, q, qd, c):
             return c
     (qs, qds), lead = _validate.states(model, (q, "q"), (qd, "qd"))

@@ -19,7 +19,17 @@ from numba import njit, prange, types
 
 from .. import _validate
 from .._batch import batch_kernel
-from .._fastpath import JIT_DISABLED, MATRIX, PACKED, VECTOR, entry, is_vector, vector_ok
+from .._fastpath import (
+    F64,
+    JIT_DISABLED,
+    MATRIX,
+    NDARRAY,
+    PACKED,
+    STRIDE,
+    VECTOR,
+    entry,
+    vector_ok,
+)
 from .._layout import AXIS, COM, INERTIA, KIND, MASS, PARENT
 from ..kinematics._kernels import joint_local, scratch_matrices, scratch_matrix
 from ..model import Model
@@ -248,9 +258,12 @@ def mass_matrix(model, q, *, actuators: bool = True) -> np.ndarray:
         from ..closed import dynamics as closed
 
         return closed.mass_matrix(model, q, actuators=actuators)
-    if is_vector(q) and not JIT_DISABLED:  # the fast path: see robodyn._fastpath
-        b = np.empty((model.n, model.n))
-        if _MASS_MATRIX_ONE(model.packed, q, bool(actuators), b):
+    # The fast path (robodyn._fastpath, its is_vector test inlined).
+    if type(q) is NDARRAY and q.strides == STRIDE and q.dtype is F64 and not JIT_DISABLED:
+        n = model.n
+        b = np.empty((n, n))
+        on = actuators if type(actuators) is bool else bool(actuators)
+        if _MASS_MATRIX_ONE(model.packed, q, on, b):
             return b
     qs, lead = _validate.state(model, q, "q")
     n = model.n

@@ -137,14 +137,14 @@ def chain_frame(pk, q, joint, tf, out):
     t = local_pose(pk, 0, q[0])
     for j in range(1, joint + 1):
         t = compose(t, local_pose(pk, j, q[j]))
-    for a in range(3):
-        r0 = t[3 * a]
-        r1 = t[3 * a + 1]
-        r2 = t[3 * a + 2]
-        for b in range(4):
-            out[a, b] = r0 * tf[0, b] + r1 * tf[1, b] + r2 * tf[2, b]
-        out[a, 3] += t[9 + a]
-        out[3, a] = 0.0
+    for b in range(4):  # rows unrolled: a tuple indexed by a loop variable is slow
+        out[0, b] = t[0] * tf[0, b] + t[1] * tf[1, b] + t[2] * tf[2, b]
+        out[1, b] = t[3] * tf[0, b] + t[4] * tf[1, b] + t[5] * tf[2, b]
+        out[2, b] = t[6] * tf[0, b] + t[7] * tf[1, b] + t[8] * tf[2, b]
+        out[3, b] = 0.0
+    out[0, 3] += t[9]
+    out[1, 3] += t[10]
+    out[2, 3] += t[11]
     out[3, 3] = 1.0
 
 
