@@ -2,7 +2,8 @@
 
 :func:`robodyn.kinematics._kernels.body_poses` keeps every body's pose in an
 (n, 4, 4) array a fast path must allocate; along a serial chain (body j's parent is
-j − 1) one running pose in registers suffices and saves ~0.15 µs a call. These kernels
+j − 1) one running pose in registers suffices: ~0.2 µs less a frame_pose, ~0.35 µs a
+jacobian (Panda, 7 bodies, measured through the entry points). These kernels
 do the same products as ``joint_local`` and ``body_poses`` in the same order, so their
 numbers are the same to the last bit (tests/kinematics/test_chain_kernels.py). A pose
 is a 12-tuple ``(r00, r01, r02, r10, r11, r12, r20, r21, r22, p0, p1, p2)``: the

@@ -98,7 +98,7 @@ def _frame_one(pk, q, joint, tf, out):
     n = pk.shape[0]
     if not vector_ok(q, n):
         return False
-    if joint >= 0 and is_chain(pk, joint):  # ~0.3 µs less: no (n, 4, 4) poses
+    if joint >= 0 and is_chain(pk, joint):  # ~0.2 µs less (Panda): no (n, 4, 4) poses
         chain_frame(pk, q, joint, tf, out)
         return True
     w = np.empty(12 + 16 * n)
