@@ -38,6 +38,10 @@ F64 = np.dtype(np.float64)  # the native float64 dtype (a '>f8' array's dtype is
 # vector of length 0 or 1 with other strides is contiguous too but goes the validating
 # way, with the same result.
 STRIDE = (8,)
+# The hot paths allocate their result with this: one global lookup, not ``np`` then
+# ``.empty``, and a constant shape tuple where there is one (~25 ns of a ~0.7 µs call).
+EMPTY = np.empty
+SHAPE_44 = (4, 4)
 
 
 def is_vector(a) -> bool:

@@ -58,6 +58,7 @@ from numba import njit, prange, types
 from .. import _validate
 from .._batch import batch_kernel
 from .._fastpath import (
+    EMPTY,
     F64,
     JIT_DISABLED,
     MATRIX,
@@ -407,7 +408,7 @@ def coriolis_matrix(model, q, qd) -> np.ndarray:
         and not JIT_DISABLED
     ):
         n = model.n
-        c = np.empty((n, n))
+        c = EMPTY((n, n))
         if _CORIOLIS_ONE(model.packed, q, qd, c):
             return c
     (qs, qds), lead = _validate.states(model, (q, "q"), (qd, "qd"))

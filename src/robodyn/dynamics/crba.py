@@ -20,6 +20,7 @@ from numba import njit, prange, types
 from .. import _validate
 from .._batch import batch_kernel
 from .._fastpath import (
+    EMPTY,
     F64,
     JIT_DISABLED,
     MATRIX,
@@ -261,7 +262,7 @@ def mass_matrix(model, q, *, actuators: bool = True) -> np.ndarray:
     # The fast path (robodyn._fastpath, its is_vector test inlined).
     if type(q) is NDARRAY and q.strides == STRIDE and q.dtype is F64 and not JIT_DISABLED:
         n = model.n
-        b = np.empty((n, n))
+        b = EMPTY((n, n))
         on = actuators if type(actuators) is bool else bool(actuators)
         if _MASS_MATRIX_ONE(model.packed, q, on, b):
             return b

@@ -8,11 +8,13 @@ from numba import njit, prange, types
 from .. import _validate
 from .._batch import batch_kernel
 from .._fastpath import (
+    EMPTY,
     F64,
     JIT_DISABLED,
     MATRIX,
     NDARRAY,
     PACKED,
+    SHAPE_44,
     STRIDE,
     VECTOR,
     entry,
@@ -163,7 +165,7 @@ def forward_kinematics(model, q) -> np.ndarray:
         and q.dtype is F64
         and not JIT_DISABLED
     ):
-        out = np.empty((model.n, 4, 4))
+        out = EMPTY((model.n, 4, 4))
         if _FK_ONE(model.packed, q, out):
             return out
     if type(model) is not Model:
@@ -201,10 +203,13 @@ def frame_pose(model, q, frame="tool") -> np.ndarray:
         and (type(frame) is str or type(frame) is int)
         and not JIT_DISABLED
     ):
-        where = model._frame_lookup.get(frame)
-        if where is not None:
-            out = np.empty((4, 4))
-            if _FRAME_ONE(model.packed, q, where[0], where[1], out):
+        try:  # [] and unpacking: ~50 ns less than .get and two subscripts
+            joint, placement = model._frame_lookup[frame]
+        except KeyError:  # not a frame: the validating path names it
+            pass
+        else:
+            out = EMPTY(SHAPE_44)
+            if _FRAME_ONE(model.packed, q, joint, placement, out):
                 return out
     if type(model) is not Model:
         model = tree_of(model)

@@ -19,6 +19,7 @@ from numba import njit, prange, types
 from .. import _validate
 from .._batch import batch_kernel
 from .._fastpath import (
+    EMPTY,
     F64,
     JIT_DISABLED,
     MATRIX,
@@ -234,11 +235,14 @@ def jacobian(model, q, frame="tool", *, point=None, reference: str = "world") ->
         and (type(frame) is str or type(frame) is int)
         and not JIT_DISABLED
     ):
-        ref = _REFERENCES.get(reference)
-        where = model._frame_lookup.get(frame)
-        if ref is not None and where is not None:
-            out = np.empty((6, model.n))
-            if _JACOBIAN_ONE(model.packed, q, where[0], where[1], ref, out):
+        try:  # [] and unpacking: ~50 ns less than .get and two subscripts
+            ref = _REFERENCES[reference]
+            joint, placement = model._frame_lookup[frame]
+        except KeyError:  # the validating path names the argument
+            pass
+        else:
+            out = EMPTY((6, model.n))
+            if _JACOBIAN_ONE(model.packed, q, joint, placement, ref, out):
                 return out
     check_reference(reference)
     if type(model) is not Model:
