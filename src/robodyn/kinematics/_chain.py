@@ -209,28 +209,9 @@ def _column(pk, j, px, py, pz, ref, rf, out):
     zx = out[0, j]
     zy = out[1, j]
     zz = out[2, j]
-    if pk[j, KIND] == 0.0:
-        if ref == 2:  # velocity of the body point at the base origin
-            dx = -out[3, j]
-            dy = -out[4, j]
-            dz = -out[5, j]
-        else:
-            dx = px - out[3, j]
-            dy = py - out[4, j]
-            dz = pz - out[5, j]
-        lx = zy * dz - zz * dy
-        ly = zz * dx - zx * dz
-        lz = zx * dy - zy * dx
-        ax = zx
-        ay = zy
-        az = zz
-    else:
-        lx = zx
-        ly = zy
-        lz = zz
-        ax = 0.0
-        ay = 0.0
-        az = 0.0
+    lx, ly, lz, ax, ay, az = joint_column(
+        pk[j, KIND] == 0.0, ref, zx, zy, zz, out[3, j], out[4, j], out[5, j], px, py, pz
+    )
     if ref == 1:  # into the frame's axes: Rfᵀ v
         out[0, j] = rf[0] * lx + rf[3] * ly + rf[6] * lz
         out[1, j] = rf[1] * lx + rf[4] * ly + rf[7] * lz
@@ -245,3 +226,21 @@ def _column(pk, j, px, py, pz, ref, rf, out):
         out[3, j] = ax
         out[4, j] = ay
         out[5, j] = az
+
+
+@njit(cache=True, inline="always")
+def joint_column(revolute, ref, zx, zy, zz, ox, oy, oz, px, py, pz):
+    """A joint's Jacobian column (linear; angular) in base axes, as six numbers: axis z
+    and origin o of the joint in the base frame, p the point (``ref`` 2: the body point
+    at the base origin). Revolute: (z × (p − o); z); prismatic: (z; 0)."""
+    if revolute:
+        if ref == 2:  # velocity of the body point at the base origin
+            dx = -ox
+            dy = -oy
+            dz = -oz
+        else:
+            dx = px - ox
+            dy = py - oy
+            dz = pz - oz
+        return zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx, zx, zy, zz
+    return zx, zy, zz, 0.0, 0.0, 0.0

@@ -32,7 +32,7 @@ from .._fastpath import (
 )
 from .._layout import AXIS, COM, KIND, PARENT
 from ..model import Model
-from ._chain import chain_jacobian, is_chain
+from ._chain import chain_jacobian, is_chain, joint_column
 from ._kernels import body_poses, scratch_matrices, scratch_matrix
 
 _REFERENCES = {"world": 0, "local": 1, "spatial": 2}
@@ -58,28 +58,9 @@ def _columns(pk, t, joint, px, py, pz, ref, rf, out):
         zx = t[j, 0, 0] * ux + t[j, 0, 1] * uy + t[j, 0, 2] * uz
         zy = t[j, 1, 0] * ux + t[j, 1, 1] * uy + t[j, 1, 2] * uz
         zz = t[j, 2, 0] * ux + t[j, 2, 1] * uy + t[j, 2, 2] * uz
-        if pk[j, KIND] == 0.0:
-            if ref == 2:  # velocity of the body point at the base origin
-                dx = -t[j, 0, 3]
-                dy = -t[j, 1, 3]
-                dz = -t[j, 2, 3]
-            else:
-                dx = px - t[j, 0, 3]
-                dy = py - t[j, 1, 3]
-                dz = pz - t[j, 2, 3]
-            lx = zy * dz - zz * dy
-            ly = zz * dx - zx * dz
-            lz = zx * dy - zy * dx
-            ax = zx
-            ay = zy
-            az = zz
-        else:
-            lx = zx
-            ly = zy
-            lz = zz
-            ax = 0.0
-            ay = 0.0
-            az = 0.0
+        lx, ly, lz, ax, ay, az = joint_column(
+            pk[j, KIND] == 0.0, ref, zx, zy, zz, t[j, 0, 3], t[j, 1, 3], t[j, 2, 3], px, py, pz
+        )
         if ref == 1:  # into the frame's axes: Rfᵀ v
             out[0, j] = rf[0, 0] * lx + rf[1, 0] * ly + rf[2, 0] * lz
             out[1, j] = rf[0, 1] * lx + rf[1, 1] * ly + rf[2, 1] * lz
