@@ -443,6 +443,22 @@ def test_an_unstable_fixed_step_is_named_a_divergence(method):
         simulate(stiff, None, 10.0, [0.1], method=method, dt=1e-2)
 
 
+def test_a_state_made_singular_by_divergence_is_a_divergence(example_urdf):
+    # The URDF Panda falling freely, semi-implicit Euler at 10 ms (unstable for its
+    # light fingers): at t = 3 s the fingers are ~1e13 m out, finite and within the
+    # state bound, and B(q) is singular to round-off there. That is the integration's
+    # failure, reported as simulate's RuntimeError with the time (before: forward_dynamics'
+    # "B(q) is singular" ValueError, as if the model were bad). At t = 0 a singular B(q)
+    # is still the model's ValueError (tests/test_robustness_model.py).
+    panda = robodyn.load_urdf(example_urdf("panda"))
+    assert panda.massless_joints == ()
+    with pytest.raises(RuntimeError, match=r"became singular near t = [0-9.]+ s.*diverged") as e:
+        simulate(panda, None, 10.0, np.zeros(panda.n), method="semi_implicit_euler", dt=1e-2)
+    assert "use a smaller dt" in str(e.value) and "B(q) is singular" in str(e.value)
+    run = simulate(panda, None, 2.0, np.zeros(panda.n), method="semi_implicit_euler", dt=1e-3)
+    assert run.success  # a stable step integrates the same fall
+
+
 # --------------------------------------------------------------------------- MuJoCo
 
 

@@ -35,6 +35,29 @@ class Diverged(Exception):
         self.t = float(t)
 
 
+class BecameSingular(Diverged):
+    """The direct model refused a finite state reached after the start (B(q) singular to
+    round-off), near time ``t`` (s): a diverging integration's symptom, not a bad model
+    (a model singular at its start state is refused there, as ``forward_dynamics`` does).
+    ``reason`` is that refusal's message, ``q_max`` / ``qd_max`` the state's size there."""
+
+    def __init__(self, t: float, reason: str, q, qd):
+        super().__init__(t)
+        self.reason = reason
+        self.q_max = float(np.max(np.abs(q), initial=0.0))
+        self.qd_max = float(np.max(np.abs(qd), initial=0.0))
+
+
+def _refused(exc: ValueError, t, q, qd) -> Exception:
+    """What ``acc`` raises for the direct model's ``ValueError`` at (t, q, qd): the
+    divergence when the state is out of range or, after the start, singular."""
+    if not _finite(q, qd):
+        return Diverged(t)
+    if t > 0.0 and "singular" in str(exc):
+        return BecameSingular(t, str(exc), q, qd)
+    return exc
+
+
 def _in_range(x, bound) -> bool:
     return bool(np.isfinite(x).all() and np.max(np.abs(x), initial=0.0) <= bound)
 
@@ -69,7 +92,7 @@ def accelerations(model, provider, actuators, v_eps, f_ext, counter):
             try:
                 return np.linalg.solve(b, tau - provider.nonlinear_effects(q, qd))
             except np.linalg.LinAlgError:
-                raise _singular_provider(provider, b, t) from None
+                raise _refused(_singular_provider(provider, b, t), t, q, qd) from None
 
         return acc
     act = bool(actuators)
@@ -84,10 +107,8 @@ def accelerations(model, provider, actuators, v_eps, f_ext, counter):
             counter[0] += 1
             try:
                 return forward_dynamics(fd_model, q, qd, tau, actuators=act)
-            except ValueError:  # forward_dynamics refuses a state out of range
-                if _finite(q, qd):
-                    raise
-                raise Diverged(t) from None
+            except ValueError as exc:  # a state out of range, or B(q) singular
+                raise _refused(exc, t, q, qd) from None
 
         return acc
 
@@ -99,10 +120,8 @@ def accelerations(model, provider, actuators, v_eps, f_ext, counter):
         f = fext_fn(t) if fext_fn is not None else fext_const
         try:
             return forward_dynamics(fd_model, q, qd, tau, f_ext=f, actuators=act)
-        except ValueError:  # forward_dynamics refuses a state out of range
-            if _finite(q, qd):
-                raise
-            raise Diverged(t) from None
+        except ValueError as exc:  # a state out of range, or B(q) singular
+            raise _refused(exc, t, q, qd) from None
 
     return acc
 

@@ -39,6 +39,7 @@ from ._arguments import (
 )
 from ._arguments import tolerances as checked_tolerances
 from ._integrators import (
+    BecameSingular,
     Diverged,
     accelerations,
     adaptive_continuous,
@@ -96,6 +97,12 @@ def _integrate(acc, torque, times, q0, qd0, method, every, tolerances):
             if method in FIXED_STEP_METHODS
             else "; check the model and the controller's gains"
         )
+        if isinstance(exc, BecameSingular):
+            raise RuntimeError(
+                f"simulate: the direct model became singular near t = {exc.t:.6g} s, the "
+                f"state grown to |q| up to {exc.q_max:.3g} and |q̇| up to {exc.qd_max:.3g}: "
+                f"the {method} integration has likely diverged{advice} ({exc.reason})"
+            ) from None
         raise RuntimeError(
             f"simulate: the {method} integration diverged near t = {exc.t:.6g} s (the state "
             f"became non-finite or exceeded ±{STATE_BOUND:g}){advice}"
