@@ -134,3 +134,27 @@ def test_closed_chain_ellipse_has_no_jerk():
     """A closed chain's passive joints have no q⁽³⁾, q⁽⁴⁾ from assemble: None."""
     traj = cartesian.ellipse(robodyn.models.load("five_bar"), period=1.0, rate=50.0)
     assert traj.qddd is None and traj.qdddd is None
+
+
+def test_fourier_excitation_carries_its_exact_jerk_and_snap():
+    """One harmonic written out (q = a/w sin wt − b/w cos wt): q⁽³⁾ = −a w² cos − b w² sin,
+    q⁽⁴⁾ = a w³ sin − b w³ cos; several harmonics against differences of q̈."""
+    from robodyn.identification import fourier_trajectory
+
+    w = 2 * np.pi * 0.4
+    one = fourier_trajectory([[0.3]], [[-0.2]], [0.1], 0.4, 2.0, 200)
+    t = one.t
+    np.testing.assert_allclose(
+        one.qddd[:, 0], -0.3 * w**2 * np.cos(w * t) + 0.2 * w**2 * np.sin(w * t), atol=1e-14
+    )
+    np.testing.assert_allclose(
+        one.qdddd[:, 0], 0.3 * w**3 * np.sin(w * t) + 0.2 * w**3 * np.cos(w * t), atol=1e-14
+    )
+    rng = np.random.default_rng(3)
+    a, b = rng.uniform(-0.2, 0.2, (2, 3, 4))
+    many = fourier_trajectory(a, b, np.zeros(3), 0.25, 4.0, 2000)
+    h = 1.0 / 2000
+    jerk = np.gradient(many.qdd, h, axis=0, edge_order=2)
+    snap = np.gradient(many.qddd, h, axis=0, edge_order=2)
+    assert np.abs(jerk - many.qddd).max() < 1e-4 * np.abs(many.qddd).max()
+    assert np.abs(snap - many.qdddd).max() < 1e-4 * np.abs(many.qdddd).max()

@@ -74,11 +74,22 @@ def _series(a, b, offset, omega, t):
     return q, qd, qdd
 
 
+def _jerk_snap(a, b, omega, t):
+    """q⁽³⁾, q⁽⁴⁾ (len(t), n) of the series with coefficients a, b (n, L): each harmonic's
+    derivatives of q̇ = a cos + b sin, times (ω l)² and (ω l)³."""
+    wl = omega * np.arange(1, a.shape[-1] + 1)
+    s = np.sin(np.multiply.outer(t, wl))
+    c = np.cos(np.multiply.outer(t, wl))
+    w2, w3 = wl * wl, wl * wl * wl
+    return -((a * w2) @ c.T + (b * w2) @ s.T).T, ((a * w3) @ s.T - (b * w3) @ c.T).T
+
+
 def fourier_trajectory(a, b, offset, frequency: float, duration: float, rate: float):
     """The finite Fourier series trajectory (module docstring) sampled at ``rate`` Hz.
 
     ``a``, ``b``: (n, L) coefficients; ``offset``: (n,) q_j0 (rad or m); ``frequency``:
-    f (Hz); samples at t = k / rate for k = 0 … floor(duration · rate).
+    f (Hz); samples at t = k / rate for k = 0 … floor(duration · rate). The trajectory
+    carries its exact jerk and snap (``qddd``, ``qdddd``) too.
     """
     a = np.asarray(a, dtype=np.float64)
     b = np.asarray(b, dtype=np.float64)
@@ -94,7 +105,9 @@ def fourier_trajectory(a, b, offset, frequency: float, duration: float, rate: fl
         raise ValueError("a, b and offset must be finite")
     t = np.arange(math.floor(duration * rate + 1e-9) + 1) / rate
     q, qd, qdd = _series(a, b, off, 2 * np.pi * frequency, t)
-    return Trajectory(t, q, qd, qdd, f"Fourier series {frequency:g} Hz, {a.shape[1]} harmonics")
+    jerk, snap = _jerk_snap(a, b, 2 * np.pi * frequency, t)
+    what = f"Fourier series {frequency:g} Hz, {a.shape[1]} harmonics"
+    return Trajectory(t, q, qd, qdd, what, qddd=jerk, qdddd=snap)
 
 
 def regressor_condition(
