@@ -9,6 +9,11 @@ import sysconfig
 import numpy as np
 import pytest
 
+# pytest --doctest-modules (pyproject) imports every .py under testpaths: the fuzz
+# driver imports atheris, which only the fuzz step needs (and only Linux has), and holds no
+# doctests. `python tests/fuzz/run.py` is how it runs.
+collect_ignore = ["fuzz/run.py"]
+
 # Under NUMBA_DISABLE_JIT=1 kernels run as plain Python: tests shrink their batches.
 JIT_DISABLED = os.environ.get("NUMBA_DISABLE_JIT", "0") == "1"
 BATCH = 7 if JIT_DISABLED else 128
