@@ -25,7 +25,7 @@ from . import _inputs, _rollouts
 from ._arguments import check_controller, hold_every, time_grid, vector
 from ._arguments import tolerances as checked_tolerances
 from ._integrators import Diverged, _finite, _in_range, controller_torque
-from .regularisation import _AUTO_MARGIN, _AUTO_V_EPS, _STABLE, _given_v_eps, check_method
+from .regularisation import _given_v_eps, check_method, v_eps_for_rate
 from .result import SimulationResult, limit_report
 
 FEEDBACKS = ("motor", "link")
@@ -77,23 +77,10 @@ def elastic_v_eps(emodel: ElasticModel, *, method: str, dt: float, v_eps="auto")
     x = _given_v_eps(v_eps)
     m = emodel.rigid
     fs = np.maximum(m.coulomb_pos, m.coulomb_neg)
-    if not np.any(fs > 0) or x == 0:
+    if not np.any(fs > 0):
         return None
-    rate = float(np.max(fs / emodel.motor_inertia))
-    if x is None:
-        if method not in _STABLE:
-            return _AUTO_V_EPS
-        return max(_AUTO_V_EPS, dt * rate / (_AUTO_MARGIN * _STABLE[method]))
-    if method in _STABLE and dt * rate / x > _STABLE[method]:
-        import warnings
-
-        warnings.warn(
-            f"v_eps = {x:g} makes the regularised Coulomb friction unstable for {method} at "
-            f"dt = {dt:g}: the motion will chatter; raise v_eps or lower dt",
-            RuntimeWarning,
-            stacklevel=4,
-        )
-    return x
+    rate = lambda: float(np.max(fs / emodel.motor_inertia))  # noqa: E731
+    return v_eps_for_rate(x, rate, method=method, dt=dt)
 
 
 def _accelerations(emodel: ElasticModel, v_eps, counter):

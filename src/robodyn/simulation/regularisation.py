@@ -69,16 +69,32 @@ def _given_v_eps(v_eps):
         ) from None
 
 
-def _warn_if_unstable(model, q0, method, dt, x) -> None:
-    hl = dt * float(np.max(_friction_rate(model, q0))) / x
+def _warn_if_unstable(rate: float, method, dt, x) -> None:
+    hl = dt * rate / x
     if hl > _STABLE[method]:
         warnings.warn(
             f"v_eps = {x:g} makes the regularised Coulomb friction unstable for "
             f"{method} at dt = {dt:g} (h|λ| = {hl:.3g} > {_STABLE[method]}): the motion "
             "will chatter; raise v_eps or lower dt",
             RuntimeWarning,
-            stacklevel=4,
+            stacklevel=5,
         )
+
+
+def v_eps_for_rate(x, rate, *, method: str, dt: float):
+    """The regularisation velocity for the given ``x`` (``_given_v_eps``: None for
+    "auto") and the friction's rate ``rate()`` (the largest ``F_s / inertia``, 1/s² per
+    unit v_eps⁻¹; called only when needed): ``choose_v_eps``'s rule, shared with the
+    elastic-joint plant (whose rate is the motors' ``F_s / J_m``)."""
+    if x is None:
+        if method not in _STABLE:
+            return _AUTO_V_EPS
+        return max(_AUTO_V_EPS, dt * rate() / (_AUTO_MARGIN * _STABLE[method]))
+    if x == 0:
+        return None
+    if method in _STABLE:
+        _warn_if_unstable(rate(), method, dt, x)
+    return x
 
 
 def _one_state(model: Model, q0) -> np.ndarray:
@@ -110,13 +126,6 @@ def choose_v_eps(model, q0, *, method: str, dt: float, v_eps="auto", actuators: 
     q0 = _one_state(model, q0)
     if not actuators or not _has_coulomb(model):
         return None
-    if x is None:
-        if method not in _STABLE:
-            return _AUTO_V_EPS
-        rate = float(np.max(_friction_rate(model, q0)))
-        return max(_AUTO_V_EPS, dt * rate / (_AUTO_MARGIN * _STABLE[method]))
-    if x == 0:
-        return None
-    if method in _STABLE:
-        _warn_if_unstable(model, q0, method, dt, x)
-    return x
+    return v_eps_for_rate(
+        x, lambda: float(np.max(_friction_rate(model, q0))), method=method, dt=dt
+    )
