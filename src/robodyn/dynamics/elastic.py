@@ -33,7 +33,7 @@ import numpy as np
 
 from .. import _validate
 from ..errors import ModelError
-from ..model import Model
+from ..model import Model, _readonly
 from .aba import forward_dynamics
 from .energy import kinetic_energy, potential_energy
 from .friction import coulomb_torque
@@ -47,12 +47,6 @@ __all__ = [
     "elastic_forward_dynamics",
     "elastic_model",
 ]
-
-
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.array(a, dtype=np.float64, order="C")
-    a.setflags(write=False)
-    return a
 
 
 def _per_joint(value, model: Model, name: str, *, positive: bool) -> np.ndarray:

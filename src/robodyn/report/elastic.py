@@ -20,8 +20,9 @@ import numpy as np
 from ..dynamics.elastic import _check_emodel
 from ..dynamics.elastic_inverse import trajectory_inverse
 from ..dynamics.elastic_modes import resonance
-from ..motion.trajectory import Trajectory
-from .torques import loaded, torque_report
+from ..dynamics.rnea import inverse_dynamics
+from ..motion.trajectory import Trajectory, check_limits
+from .torques import loaded
 
 __all__ = ["ElasticComparison", "elastic_comparison"]
 
@@ -102,11 +103,12 @@ def elastic_comparison(model, trajectory: Trajectory, *, payload=None) -> Elasti
     snap, one that does not fit the model or leaves its joint limits.
     """
     emodel = loaded(_check_emodel(model, "elastic_comparison"), payload)
-    rigid = torque_report(emodel.rigid, trajectory)  # checks shapes and limits
+    check_limits(emodel.rigid, trajectory)  # shapes and limits, as torque_report checks
+    tau_rigid = inverse_dynamics(emodel.rigid, trajectory.q, trajectory.qd, trajectory.qdd)
     el = trajectory_inverse(emodel, trajectory)
     modes = resonance(emodel, trajectory.q)
-    diff = el.tau - rigid.tau
-    peak_rigid = np.abs(rigid.tau).max(axis=0)
+    diff = el.tau - tau_rigid
+    peak_rigid = np.abs(tau_rigid).max(axis=0)
     peak_diff = np.abs(diff).max(axis=0)
     with np.errstate(divide="ignore", invalid="ignore"):
         rel = np.where(peak_rigid > 0, peak_diff / peak_rigid, np.nan)
@@ -118,7 +120,7 @@ def elastic_comparison(model, trajectory: Trajectory, *, payload=None) -> Elasti
         q=trajectory.q,
         qd=trajectory.qd,
         qdd=trajectory.qdd,
-        tau_rigid=rigid.tau,
+        tau_rigid=tau_rigid,
         tau_elastic=el.tau,
         difference=diff,
         motor_q=el.motor_q,
