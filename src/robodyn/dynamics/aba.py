@@ -498,6 +498,12 @@ def forward_dynamics(
     return out.reshape((*lead, model.n))
 
 
+class SingularInertia(ValueError):
+    """``forward_dynamics``' refusal of a state where B(q) is singular (a ``ValueError``,
+    as every refused argument; its own class so that ``simulate`` can tell a state its
+    integration reached from a bad argument without reading the message)."""
+
+
 def _failure(model, status, lead, actuators: bool) -> ValueError:
     """The error for the first sample whose kernel status is not "done"."""
     s = int(np.flatnonzero(status >= 0)[0])
@@ -513,14 +519,14 @@ def _failure(model, status, lead, actuators: bool) -> ValueError:
     dead = [x for x in model.massless_joints if not (actuators and arm[model.joint_index(x)] > 0)]
     if dead:
         which = ("joint " if len(dead) == 1 else "joints ") + ", ".join(map(repr, dead))
-        return ValueError(
+        return SingularInertia(
             f"forward_dynamics: B(q) is singular: {which} "
             + ("moves no mass and has" if len(dead) == 1 else "move no mass and have")
             + " no rotor inertia"
             + ("" if actuators else " (actuators=False)")
             + "; add rotor inertia or mass, or lock them (Model.massless_joints)"
         )
-    return ValueError(
+    return SingularInertia(
         f"forward_dynamics: B(q) is singular{at}: joint {model.joint_names[j]!r} moves no "
         "inertia about its axis in this configuration (its articulated inertia D_i "
         f"is 0 to round-off, below {PIVOT_RTOL:g} of its terms)"

@@ -19,6 +19,7 @@ from ..closed.assembly import maps_from
 from ..closed.constraints import closure_terms
 from ..closed.dynamics import accelerations as _closed_accelerations
 from ..dynamics import forward_dynamics
+from ..dynamics.aba import SingularInertia
 from .providers import _without_coulomb
 
 # The dynamics functions accept states and torques within ±STATE_BOUND (1e30,
@@ -48,12 +49,12 @@ class BecameSingular(Diverged):
         self.qd_max = float(np.max(np.abs(qd), initial=0.0))
 
 
-def _refused(exc: ValueError, t, q, qd) -> Exception:
+def _refused(exc: ValueError, t, q, qd, *, singular: bool) -> Exception:
     """What ``acc`` raises for the direct model's ``ValueError`` at (t, q, qd): the
-    divergence when the state is out of range or, after the start, singular."""
+    divergence when the state is out of range or, after the start, ``singular``."""
     if not _finite(q, qd):
         return Diverged(t)
-    if t > 0.0 and "singular" in str(exc):
+    if t > 0.0 and singular:
         return BecameSingular(t, str(exc), q, qd)
     return exc
 
@@ -92,7 +93,9 @@ def accelerations(model, provider, actuators, v_eps, f_ext, counter):
             try:
                 return np.linalg.solve(b, tau - provider.nonlinear_effects(q, qd))
             except np.linalg.LinAlgError:
-                raise _refused(_singular_provider(provider, b, t), t, q, qd) from None
+                raise _refused(
+                    _singular_provider(provider, b, t), t, q, qd, singular=True
+                ) from None
 
         return acc
     act = bool(actuators)
@@ -108,7 +111,7 @@ def accelerations(model, provider, actuators, v_eps, f_ext, counter):
             try:
                 return forward_dynamics(fd_model, q, qd, tau, actuators=act)
             except ValueError as exc:  # a state out of range, or B(q) singular
-                raise _refused(exc, t, q, qd) from None
+                raise _refused(exc, t, q, qd, singular=isinstance(exc, SingularInertia)) from None
 
         return acc
 
@@ -121,7 +124,7 @@ def accelerations(model, provider, actuators, v_eps, f_ext, counter):
         try:
             return forward_dynamics(fd_model, q, qd, tau, f_ext=f, actuators=act)
         except ValueError as exc:  # a state out of range, or B(q) singular
-            raise _refused(exc, t, q, qd) from None
+            raise _refused(exc, t, q, qd, singular=isinstance(exc, SingularInertia)) from None
 
     return acc
 
