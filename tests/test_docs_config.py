@@ -97,3 +97,19 @@ def test_sections_are_normalised_for_napoleon():
     assert out[2] == "    model (Model): the robot."
     assert out[5] == "        ``torque`` returned something else."
     assert google_sections.escape_bars("max |a − b| and ``|q|``") == "max \\|a − b\\| and ``|q|``"
+
+
+def test_the_build_is_set_to_fail_on_what_issue_18_names():
+    """The build fails on a warning (-W: a broken robodyn cross-reference with -n, a
+    public name without a docstring from the builder-inited check) and on a failing
+    script (abort_on_example_error), both in docs/Makefile and in CI's call of it."""
+    makefile = (DOCS / "Makefile").read_text()
+    opts = next(line for line in makefile.splitlines() if line.startswith("SPHINXOPTS"))
+    assert {"-W", "-n", "--keep-going"} <= set(opts.split())
+    ci = (ROOT / ".ci" / "run").read_text()
+    call = next(line for line in ci.splitlines() if line.startswith("make -C docs"))
+    assert "SPHINXOPTS" not in call or {"-W", "-n"} <= set(call.replace('"', " ").split())
+    conf = (DOCS / "conf.py").read_text()
+    assert '"abort_on_example_error": True' in conf
+    assert "nitpicky = True" in conf
+    assert 'app.connect("builder-inited", _check_docstrings)' in conf
